@@ -7,6 +7,7 @@
 mod args;
 mod commands;
 mod output;
+mod progress;
 
 use std::process::ExitCode;
 
@@ -45,6 +46,8 @@ enum Command {
     TrimMap(commands::trim_map::MapArgs),
     /// The scramjet-powered envelope: where the vehicle trims within the engine limits (Fig. 10)
     Envelope(commands::trim_map::MapArgs),
+    /// CL, CD, CM, CT, CN over a tensor grid (Table 3 by default) and held-out points
+    Database(Box<commands::database::DatabaseArgs>),
     /// The vehicle description: print the default, check a file
     #[command(subcommand)]
     Vehicle(commands::vehicle::VehicleCommand),
@@ -102,6 +105,7 @@ fn main() -> ExitCode {
         Command::Response(args) => commands::response::run(args),
         Command::TrimMap(args) => commands::trim_map::run_map(args),
         Command::Envelope(args) => commands::trim_map::run_envelope(args),
+        Command::Database(args) => commands::database::run(args),
         Command::Vehicle(cmd) => commands::vehicle::run(cmd),
         Command::Geometry(cmd) => commands::geometry::run(cmd),
     };

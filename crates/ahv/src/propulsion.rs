@@ -151,6 +151,23 @@ impl Engine {
         }
     }
 
+    /// The same engine with its operating limits (dynamic pressure, minimum mass flow)
+    /// lifted: the physics stays valid outside the envelope, and a coefficient database
+    /// records there what the engine would give, flagged by the caller.
+    pub fn without_operating_limits(&self) -> Engine {
+        Engine {
+            q_range: (0.0, f64::INFINITY),
+            min_mass_flow: 0.0,
+            ..self.clone()
+        }
+    }
+
+    /// Whether dynamic pressure `q` (Pa) and captured mass flow `mass_flow` (kg/s) lie
+    /// inside the operating limits of the vehicle file.
+    pub fn within_operating_limits(&self, q: f64, mass_flow: f64) -> bool {
+        (self.q_range.0..=self.q_range.1).contains(&q) && mass_flow >= self.min_mass_flow
+    }
+
     /// The fuel equivalence ratio at which the combustor exit reaches Mach 1 for inlet state
     /// `m3`, `tt3` (the thermal-choking limit of the envelope).
     pub fn choking_fer(&self, m3: f64, tt3: f64) -> Result<f64> {
@@ -201,27 +218,39 @@ impl Engine {
         let a0 = (t0 * (gamma * R_AIR)).sqrt();
         let v0 = mach * a0;
         let rho0 = p0 / (t0 * R_AIR);
-        // 0 → 1: forebody shock (eq. 36).
+        // 0 → 1: forebody shock (eq. 36), or a Prandtl–Meyer expansion at the nose when
+        // the ramp turns away from the flow (α + Δδ + τ1 < 0).
         let delta = alpha + delta_turn + self.ramp;
-        check(
-            "forebody turning δ = α + Δδ + τ1 (rad)",
-            delta.re(),
-            Limit::Above(0.0),
-        )?;
-        let shock = g.oblique_shock(mach, delta, ShockBranch::Weak)?;
-        let beta = shock.wave_angle;
         // The cowl lip in freestream-aligned axes (ξ along the flow, ζ up).
         let (sa, ca) = alpha.sin_cos();
         let xi = sa * self.lip.1 + ca * self.lip.0;
         let zeta = ca * self.lip.1 - sa * self.lip.0;
-        let lip_ray = (-zeta / xi).atan();
-        let (status, h0) = if beta.re() > lip_ray.re() {
-            let (sd, cd) = delta.sin_cos();
-            let tb = beta.tan();
-            let t = (-xi * tb - zeta) / (sd - cd * tb);
-            (EngineStatus::Ok, -zeta - t * sd)
+        let (sd, cd) = delta.sin_cos();
+        let (status, h0, m1, p1, t1) = if delta.re() > 0.0 {
+            let shock = g.oblique_shock(mach, delta, ShockBranch::Weak)?;
+            let beta = shock.wave_angle;
+            let lip_ray = (-zeta / xi).atan();
+            let (status, h0) = if beta.re() > lip_ray.re() {
+                let tb = beta.tan();
+                let t = (-xi * tb - zeta) / (sd - cd * tb);
+                (EngineStatus::Ok, -zeta - t * sd)
+            } else {
+                (EngineStatus::ShockIngestion, -zeta)
+            };
+            let (p1, t1) = (p0 * shock.pressure_ratio, t0 * shock.temperature_ratio);
+            (status, h0, shock.mach_downstream, p1, t1)
         } else {
-            (EngineStatus::ShockIngestion, -zeta)
+            // Behind the fan the flow runs along the ramp; the captured stream tube is the
+            // lip's height above the ramp line, ρ₀V₀h₀ = ρ₁V₁h₁ (continuous with the
+            // vanishing shock at δ = 0, where h₀ = −ζ).
+            let fan = g.expansion(mach, -delta)?;
+            let h1 = -(xi * sd + zeta * cd);
+            let m1 = fan.mach_downstream;
+            let speed_ratio = m1 / mach * fan.temperature_ratio.sqrt();
+            let h0 = h1 * fan.density_ratio * speed_ratio;
+            let (p1, t1) = (p0 * fan.pressure_ratio, t0 * fan.temperature_ratio);
+            // The fan's waves run inside the lip, as an ingested shock would.
+            (EngineStatus::ShockIngestion, h0, m1, p1, t1)
         };
         let mdot = rho0 * v0 * h0 * self.width;
         check(
@@ -230,9 +259,6 @@ impl Engine {
             Limit::AtLeast(self.min_mass_flow),
         )?;
         let tt0 = t0 * g.total_temperature_ratio(mach);
-        let m1 = shock.mach_downstream;
-        let p1 = p0 * shock.pressure_ratio;
-        let t1 = t0 * shock.temperature_ratio;
         let st1 = state(1, m1, p1, t1, mdot);
         // 1 → 3: diffuser.
         let a_ratio1 = g.area_ratio(m1)?;

@@ -14,7 +14,7 @@ use crate::description::Description;
 use crate::error::Result;
 use crate::geometry::Geometry;
 use crate::model::{Forces, Gravity, Model, equations_of_motion, index};
-use crate::propulsion::Engine;
+use crate::propulsion::{Engine, EngineResult};
 use crate::scalar::Scalar;
 use crate::structure::Beam;
 use crate::thermal::{Freestream, ThermalModel};
@@ -117,8 +117,94 @@ impl Vehicle {
         self.forces_with(x, u, false)
     }
 
+    /// The coefficients of eq. 38 at state `x` and controls `u`: `C_L, C_D, C_M` (airframe
+    /// plus engine moment), `C_T` and each mode's `C_N`.
+    ///
+    /// # Errors
+    /// As [`Vehicle::forces`].
+    pub fn coefficients<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<VehicleCoefficients<T>> {
+        let a = self.airframe(x, u, false)?;
+        let e = self.engine(&self.engine, x, u[1])?;
+        Ok(VehicleCoefficients {
+            cl: a.cl,
+            cd: a.cd,
+            cm: a.cm + e.cm,
+            ct: e.ct,
+            cn: a.cn,
+            cd_viscous: a.cd_viscous,
+            engine: e,
+        })
+    }
+
+    /// The airframe's share of eq. 38 (no engine) at state `x` and elevator `elevator`.
+    ///
+    /// # Errors
+    /// Atmosphere and aerodynamic validity errors.
+    pub fn airframe_coefficients<T: Scalar>(
+        &self,
+        x: &[T],
+        elevator: T,
+    ) -> Result<AirframeCoefficients<T>> {
+        self.airframe(x, &[elevator, T::cst(0.0)], false)
+    }
+
+    /// [`Vehicle::airframe_coefficients`] in `f64`, through the batch panel kernel when the
+    /// vehicle is inviscid (the same values to 1e-12).
+    ///
+    /// # Errors
+    /// As [`Vehicle::airframe_coefficients`].
+    pub fn airframe_coefficients_f64(
+        &self,
+        x: &[f64],
+        elevator: f64,
+    ) -> Result<AirframeCoefficients<f64>> {
+        self.airframe(x, &[elevator, 0.0], true)
+    }
+
+    /// The engine at state `x` and fuel equivalence ratio `fer`, with the structure's
+    /// forebody turning (eq. 36); `engine` is [`Vehicle::engine`] or a copy of it with other
+    /// limits.
+    ///
+    /// # Errors
+    /// Atmosphere and engine validity errors.
+    pub fn engine_at<T: Scalar>(
+        &self,
+        engine: &Engine,
+        x: &[T],
+        fer: T,
+    ) -> Result<EngineResult<T>> {
+        self.engine(engine, x, fer)
+    }
+
+    fn engine<T: Scalar>(&self, engine: &Engine, x: &[T], fer: T) -> Result<EngineResult<T>> {
+        use index::*;
+        let n = self.options.modes;
+        let air = us76(x[H])?;
+        let mach = x[V] / air.speed_of_sound;
+        let turn = self.beam.section_rotation(0.0, &x[RIGID..RIGID + n]);
+        engine.evaluate(mach, air.pressure, air.temperature, x[ALPHA], fer, turn)
+    }
+
     /// `fast`: in `f64` without skin friction, the panel sums come from the batch kernel.
     fn forces_with<T: Scalar>(&self, x: &[T], u: &[T; 2], fast: bool) -> Result<Forces<T>> {
+        let a = self.airframe(x, u, fast)?;
+        let e = self.engine(&self.engine, x, u[1])?;
+        let qs = a.dynamic_pressure * self.description.reference.area;
+        Ok(Forces {
+            thrust: e.ct * qs,
+            lift: a.cl * qs,
+            drag: a.cd * qs,
+            moment: (a.cm + e.cm) * qs * self.description.reference.chord,
+            generalized: a.cn.into_iter().map(|k| k * qs).collect(),
+        })
+    }
+
+    fn airframe<T: Scalar>(
+        &self,
+        x: &[T],
+        u: &[T; 2],
+        fast: bool,
+    ) -> Result<AirframeCoefficients<T>> {
         use index::*;
         let n = self.options.modes;
         let (v, alpha, q, h) = (x[V], x[ALPHA], x[Q], x[H]);
@@ -147,7 +233,8 @@ impl Vehicle {
             pressure: air.pressure,
             temperature: air.temperature,
         };
-        let (cl, cd, cm, cn_modes) = if fast && !self.options.viscous {
+        let dynamic_pressure = air.density * v * v * 0.5;
+        if fast && !self.options.viscous {
             // T is f64 on this path (the caller says so): the batch kernel gives the same
             // sums as the generic path to 1e-12, with the modal forces from the same pass.
             let c64 = FlowCondition {
@@ -161,41 +248,69 @@ impl Vehicle {
             let (k, modal) = self
                 .aero
                 .evaluate_with_modes(&c64, Some(&w), &self.mode_values)?;
-            let lift = |v: f64| T::cst(v);
-            (
-                lift(k.cl),
-                lift(k.cd),
-                lift(k.cm),
-                modal.into_iter().map(lift).collect(),
-            )
+            return Ok(AirframeCoefficients {
+                cl: T::cst(k.cl),
+                cd: T::cst(k.cd),
+                cm: T::cst(k.cm),
+                cn: modal.into_iter().map(T::cst).collect(),
+                cd_viscous: T::cst(0.0),
+                dynamic_pressure,
+            });
+        }
+        let c = if self.options.viscous {
+            self.aero
+                .coefficients_viscous(&cond, &fs, &self.thermal, Some(&panel_velocity))?
         } else {
-            let c = if self.options.viscous {
-                self.aero
-                    .coefficients_viscous(&cond, &fs, &self.thermal, Some(&panel_velocity))?
-            } else {
-                self.aero.coefficients(&cond, Some(&panel_velocity))?
-            };
-            let modal = self.aero.modal_force_coefficients(
-                &cond,
-                &self.mode_values,
-                Some(&panel_velocity),
-            )?;
-            (c.cl, c.cd, c.cm, modal)
+            self.aero.coefficients(&cond, Some(&panel_velocity))?
         };
-        let turn = self.beam.section_rotation(0.0, eta);
-        let e = self
-            .engine
-            .evaluate(mach, air.pressure, air.temperature, alpha, u[1], turn)?;
-        let r = &self.description.reference;
-        let qs = air.density * v * v * 0.5 * r.area;
-        Ok(Forces {
-            thrust: e.ct * qs,
-            lift: cl * qs,
-            drag: cd * qs,
-            moment: (cm + e.cm) * qs * r.chord,
-            generalized: cn_modes.into_iter().map(|k| k * qs).collect(),
+        let cn =
+            self.aero
+                .modal_force_coefficients(&cond, &self.mode_values, Some(&panel_velocity))?;
+        Ok(AirframeCoefficients {
+            cl: c.cl,
+            cd: c.cd,
+            cm: c.cm,
+            cn,
+            cd_viscous: c.cd_viscous,
+            dynamic_pressure,
         })
     }
+}
+
+/// The airframe's coefficients at one state (eq. 38 without the engine).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AirframeCoefficients<T> {
+    /// Lift coefficient.
+    pub cl: T,
+    /// Drag coefficient (pressure and friction).
+    pub cd: T,
+    /// Pitching-moment coefficient of the airframe about the c.g., nose-up.
+    pub cm: T,
+    /// Generalised-force coefficient of each mode, `N_i/(q∞S)`.
+    pub cn: Vec<T>,
+    /// The skin-friction part of `cd`.
+    pub cd_viscous: T,
+    /// Freestream dynamic pressure q∞ (Pa).
+    pub dynamic_pressure: T,
+}
+
+/// The coefficients of eq. 38 at one state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleCoefficients<T> {
+    /// Lift coefficient.
+    pub cl: T,
+    /// Drag coefficient.
+    pub cd: T,
+    /// Pitching-moment coefficient about the c.g. (airframe and engine), nose-up.
+    pub cm: T,
+    /// Thrust coefficient `T/(q∞S)`.
+    pub ct: T,
+    /// Generalised-force coefficient of each mode.
+    pub cn: Vec<T>,
+    /// The skin-friction part of `cd`.
+    pub cd_viscous: T,
+    /// The engine evaluation behind `ct`.
+    pub engine: EngineResult<T>,
 }
 
 impl Model for Vehicle {

@@ -27,15 +27,31 @@ pub struct CheckArgs {
 
 /// Loads the vehicle from `path`, or the embedded default.
 pub fn load(path: Option<&Path>) -> anyhow::Result<Description> {
+    Ok(load_with_text(path)?.0)
+}
+
+/// Loads the vehicle from `path`, or the embedded default, with the file's text (for
+/// hashing it into a result's provenance).
+pub fn load_with_text(path: Option<&Path>) -> anyhow::Result<(Description, String)> {
     match path {
-        None => Ok(Description::default_vehicle()),
+        None => Ok((Description::default_vehicle(), DEFAULT_TOML.to_string())),
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .with_context(|| format!("cannot read vehicle file '{}'", p.display()))
                 .map_err(crate::bad_input)?;
-            Description::from_toml(&text).with_context(|| format!("'{}'", p.display()))
+            let d = Description::from_toml(&text).with_context(|| format!("'{}'", p.display()))?;
+            Ok((d, text))
         }
     }
+}
+
+/// SHA-256 of a vehicle file's text, as lowercase hex.
+pub fn sha256(text: &str) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// Runs an `ahv vehicle` subcommand.

@@ -170,3 +170,30 @@ fn validate_hand_worked_example() {
     close(stream, 525_175.02, "stream thrust");
     assert_eq!(r.status, EngineStatus::ShockIngestion);
 }
+
+#[test]
+fn the_nose_expansion_joins_the_vanishing_shock_continuously() {
+    // Below α = −τ1 the ramp turns away from the flow: a Prandtl–Meyer fan replaces the
+    // shock. Mass flow, stations and thrust pass δ = 0 continuously, with matching slopes
+    // (weak waves of either kind give Δp/p = γM²δ/√(M²−1) to first order).
+    let (e, p0, t0) = engine();
+    let a0 = -e.ramp.to_degrees();
+    let (lo, hi) = (
+        run(&e, p0, t0, a0 - 1e-4, 0.3).unwrap(),
+        run(&e, p0, t0, a0 + 1e-4, 0.3).unwrap(),
+    );
+    assert!((lo.mass_flow / hi.mass_flow - 1.0).abs() < 1e-4);
+    assert!((lo.stations[1].pressure / hi.stations[1].pressure - 1.0).abs() < 1e-4);
+    assert!((lo.ct / hi.ct - 1.0).abs() < 1e-4);
+    let slope = |a: f64| {
+        let h = 1e-3;
+        (run(&e, p0, t0, a + h, 0.3).unwrap().stations[1].pressure
+            - run(&e, p0, t0, a - h, 0.3).unwrap().stations[1].pressure)
+            / (2.0 * h)
+    };
+    let (below, above) = (slope(a0 - 0.01), slope(a0 + 0.01));
+    assert!((below / above - 1.0).abs() < 0.02, "{below} vs {above}");
+    // Deeper expansion: lower pressure, less thrust.
+    let deep = run(&e, p0, t0, a0 - 3.0, 0.3).unwrap();
+    assert!(deep.stations[1].pressure < p0 && deep.ct < lo.ct);
+}
