@@ -48,6 +48,8 @@ enum Command {
     Envelope(commands::trim_map::MapArgs),
     /// CL, CD, CM, CT, CN over a tensor grid (Table 3 by default) and held-out points
     Database(Box<commands::database::DatabaseArgs>),
+    /// Polynomial fits of a database with term selection, RE (eq. 39) on held-out points
+    Fit(commands::fit::FitArgs),
     /// The vehicle description: print the default, check a file
     #[command(subcommand)]
     Vehicle(commands::vehicle::VehicleCommand),
@@ -106,6 +108,7 @@ fn main() -> ExitCode {
         Command::TrimMap(args) => commands::trim_map::run_map(args),
         Command::Envelope(args) => commands::trim_map::run_envelope(args),
         Command::Database(args) => commands::database::run(args),
+        Command::Fit(args) => commands::fit::run(args),
         Command::Vehicle(cmd) => commands::vehicle::run(cmd),
         Command::Geometry(cmd) => commands::geometry::run(cmd),
     };

@@ -25,6 +25,7 @@ pub mod database;
 pub mod description;
 pub mod dynamics;
 pub mod error;
+pub mod fit;
 pub mod gas;
 pub mod geometry;
 pub mod model;

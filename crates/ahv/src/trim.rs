@@ -123,6 +123,24 @@ pub fn trim<M: Model>(
         altitude_m: altitude,
         reason,
     };
+    // The bound an unconverged iteration is pressed against, if any.
+    let pressed = |z: &[f64], norm: f64| -> Option<Error> {
+        (0..3).find_map(|k| {
+            let at_lower = z[k] <= lower[k] + 1e-12 * (1.0 + lower[k].abs());
+            let at_upper = z[k] >= upper[k] - 1e-12 * (1.0 + upper[k].abs());
+            let (bound, which) = match (at_lower, at_upper) {
+                (true, _) => (lower[k], "lower"),
+                (_, true) => (upper[k], "upper"),
+                _ => return None,
+            };
+            let bound = if k < 2 { bound.to_degrees() } else { bound };
+            Some(fail(format!(
+                "{} reaches its {which} limit {bound:.4} (scaled residual {norm:.3e})",
+                names[k]
+            )))
+        })
+    };
+    let mut norm = f64::INFINITY;
     for iteration in 0..s.max_iterations {
         // Residual and Jacobian, one dual pass per unknown.
         let mut jac = DMatrix::<f64>::zeros(unknowns, unknowns);
@@ -145,7 +163,7 @@ pub fn trim<M: Model>(
                 r0[i] = ri.re;
             }
         }
-        let norm = r0.amax();
+        norm = r0.amax();
         if norm <= s.tolerance {
             let zd: Vec<Dual64> = z.iter().map(|&zk| Dual64::from(zk)).collect();
             let x = state(&zd).into_iter().map(|d| d.re).collect();
@@ -165,6 +183,7 @@ pub fn trim<M: Model>(
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * &r0;
         let mut accepted = false;
+        let mut last_error = None;
         for _ in 0..12 {
             let mut a = jtj.clone();
             for k in 0..unknowns {
@@ -174,11 +193,26 @@ pub fn trim<M: Model>(
                 lambda *= 10.0;
                 continue;
             };
-            let trial: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+            // Steps stay inside the bounds: a solution beyond one stalls against it.
+            let trial: Vec<f64> = z
+                .iter()
+                .zip(step.iter())
+                .enumerate()
+                .map(|(k, (a, b))| {
+                    if k < 3 {
+                        (a + b).clamp(lower[k], upper[k])
+                    } else {
+                        a + b
+                    }
+                })
+                .collect();
             let zd: Vec<Dual64> = trial.iter().map(|&t| Dual64::from(t)).collect();
             let ok = match residual(&zd) {
                 Ok(r) => r.iter().map(|v| v.re.abs()).fold(0.0, f64::max) < norm,
-                Err(_) => false,
+                Err(e) => {
+                    last_error = Some(e);
+                    false
+                }
             };
             if ok {
                 z = trial;
@@ -189,28 +223,21 @@ pub fn trim<M: Model>(
             lambda *= 10.0;
         }
         if !accepted {
+            if let Some(e) = pressed(&z, norm) {
+                return Err(e);
+            }
+            let why = last_error.map_or_else(String::new, |e| {
+                format!("; the model refused the last step: {e}")
+            });
             return Err(fail(format!(
-                "the iteration stalled at scaled residual {norm:.3e}"
+                "the iteration stalled at scaled residual {norm:.3e}{why}"
             )));
         }
-        for k in 0..3 {
-            if z[k] < lower[k] || z[k] > upper[k] {
-                let (bound, which) = if z[k] < lower[k] {
-                    (lower[k], "lower")
-                } else {
-                    (upper[k], "upper")
-                };
-                let shown = if k < 2 { z[k].to_degrees() } else { z[k] };
-                let bound = if k < 2 { bound.to_degrees() } else { bound };
-                return Err(fail(format!(
-                    "{} = {shown:.4} passes its {which} limit {bound:.4}",
-                    names[k]
-                )));
-            }
-        }
     }
-    Err(fail(format!(
-        "no convergence in {} iterations",
-        s.max_iterations
-    )))
+    Err(pressed(&z, norm).unwrap_or_else(|| {
+        fail(format!(
+            "no convergence in {} iterations (scaled residual {norm:.3e})",
+            s.max_iterations
+        ))
+    }))
 }

@@ -5,6 +5,8 @@ pub mod atmosphere;
 pub mod database;
 pub mod divergence;
 pub mod engine;
+pub mod fit;
+pub mod flight;
 pub mod geometry;
 pub mod response;
 pub mod simulate;

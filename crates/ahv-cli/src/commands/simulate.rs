@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use ahv::atmosphere::us76;
 use ahv::dynamics::{Method, simulate};
 use ahv::model::{FrozenRigid, Gravity, Model};
-use ahv::vehicle::{Options, Vehicle};
+use ahv::vehicle::Options;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::aero::OnOff;
+use crate::commands::flight::{Flight, ModelArgs};
 use crate::commands::vehicle;
 use crate::output::write_atomic;
 
@@ -83,6 +84,8 @@ pub struct SimulateArgs {
     /// Vehicle file (TOML); the embedded default vehicle when omitted
     #[arg(long, value_name = "FILE")]
     vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    model: ModelArgs,
     /// Write the trajectory as CSV
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
@@ -140,7 +143,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             Gravity::FlatEarth
         },
     };
-    let v = Vehicle::new(&d, options)?;
+    let v = Flight::new(&args.model, &d, options)?;
     let air = us76(args.altitude)?;
     let a = args.alpha.to_radians();
     let mut x0 = vec![0.0; v.states()];
@@ -151,8 +154,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     x0[5] = args.eta0;
     let (mut de0, mut fer) = (args.elevator.to_radians(), args.fer);
     if args.from_trim {
-        let settings = ahv::trim::TrimSettings::for_vehicle(&d);
-        let t = ahv::trim::trim(&v, args.mach, args.altitude, &v.omega, &settings)?;
+        let settings = v.trim_settings(&d);
+        let t = ahv::trim::trim(&v, args.mach, args.altitude, &v.omega(), &settings)?;
         x0.clone_from(&t.state);
         x0[5] += args.eta0;
         de0 = t.elevator;
@@ -190,15 +193,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .iter()
         .zip(&traj.states)
         .map(|(&t, x)| {
-            let air = us76(x[4])?;
-            let e = v.engine.evaluate(
-                x[0] / air.speed_of_sound,
-                air.pressure,
-                air.temperature,
-                x[1],
-                fer,
-                v.beam.section_rotation(0.0, &x[5..5 + n]),
-            )?;
+            let ct = v.ct(x, &[elevator(t), fer])?;
             Ok(Row {
                 time_s: t,
                 v_m_s: x[0],
@@ -209,7 +204,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 eta: x[5..5 + n].to_vec(),
                 eta_dot: x[5 + n..5 + 2 * n].to_vec(),
                 elevator_deg: elevator(t).to_degrees(),
-                ct: e.ct,
+                ct,
             })
         })
         .collect::<Result<Vec<Row>, ahv::Error>>()?;

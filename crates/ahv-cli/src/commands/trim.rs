@@ -2,13 +2,14 @@
 
 use std::path::PathBuf;
 
-use ahv::trim::{TrimSettings, trim};
-use ahv::vehicle::{Options, Vehicle};
+use ahv::trim::trim;
+use ahv::vehicle::Options;
 use clap::Args;
 use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::aero::OnOff;
+use crate::commands::flight::{Flight, ModelArgs};
 use crate::commands::vehicle;
 
 /// Flags of `ahv trim`.
@@ -32,6 +33,8 @@ pub struct TrimArgs {
     /// Vehicle file (TOML); the embedded default vehicle when omitted
     #[arg(long, value_name = "FILE")]
     vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    model: ModelArgs,
     /// Print JSON
     #[arg(long)]
     json: bool,
@@ -59,10 +62,15 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         viscous: args.viscous == OnOff::On,
         ..Options::default()
     };
-    let v = Vehicle::new(&d, options)?;
-    let settings = TrimSettings::for_vehicle(&d);
-    let t = trim(&v, args.mach, args.altitude, &v.omega, &settings)?;
-    let f = v.forces(&t.state, &[t.elevator, t.fer])?;
+    let m = Flight::new(&args.model, &d, options)?;
+    let t = trim(
+        &m,
+        args.mach,
+        args.altitude,
+        &m.omega(),
+        &m.trim_settings(&d),
+    )?;
+    let lift_to_drag = m.lift_to_drag(&t.state, &[t.elevator, t.fer])?;
     let out = Output {
         mach: t.mach,
         altitude_m: t.altitude,
@@ -70,7 +78,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         elevator_deg: t.elevator.to_degrees(),
         fer: t.fer,
         eta: t.eta.clone(),
-        lift_to_drag: f.lift / f.drag,
+        lift_to_drag,
         residual: t.residual,
         iterations: t.iterations,
     };

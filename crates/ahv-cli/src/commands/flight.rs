@@ -1,0 +1,134 @@
+//! The model a flight command runs on: the full coupled physics or a fitted model
+//! (`--model fit.json|paper`), behind one [`Model`].
+
+use ahv::description::Description;
+use ahv::fit::FittedModel;
+use ahv::model::{Model, index};
+use ahv::trim::TrimSettings;
+use ahv::vehicle::{Options, Vehicle};
+use ahv::{Result, Scalar};
+use clap::Args;
+
+use crate::commands::fit::{PaperChoice, load_model};
+
+/// `--model` flags shared by the flight commands.
+#[derive(Debug, Clone, Args)]
+pub struct ModelArgs {
+    /// Run on a fitted model instead of the full physics: an `ahv fit` output, or "paper"
+    /// for the paper's published polynomials
+    #[arg(long, value_name = "FILE.json|paper")]
+    pub model: Option<String>,
+    /// Input normalisation of `--model paper` (the paper does not state it; docs/fit.md)
+    #[arg(long, value_enum, default_value = "a")]
+    pub paper_normalisation: PaperChoice,
+}
+
+/// The full physics or a fitted model.
+#[derive(Debug, Clone)]
+pub enum Flight {
+    /// The coupled vehicle.
+    Full(Box<Vehicle>),
+    /// Polynomial coefficients (one mode).
+    Fit(Box<FittedModel>),
+}
+
+impl Flight {
+    /// The model of `m` for vehicle `d` with `options` (which a fitted model ignores but
+    /// for its one mode).
+    pub fn new(m: &ModelArgs, d: &Description, options: Options) -> anyhow::Result<Flight> {
+        match &m.model {
+            None => Ok(Flight::Full(Box::new(Vehicle::new(d, options)?))),
+            Some(spec) => {
+                if options.modes != 1 {
+                    return Err(crate::bad_input(anyhow::anyhow!(
+                        "a fitted model has exactly one bending mode (--modes {} given)",
+                        options.modes
+                    )));
+                }
+                let mut f = load_model(spec, m.paper_normalisation, d)?;
+                f.gravity = options.gravity;
+                Ok(Flight::Fit(Box::new(f)))
+            }
+        }
+    }
+
+    /// Modal frequencies (rad/s).
+    pub fn omega(&self) -> Vec<f64> {
+        match self {
+            Flight::Full(v) => v.omega.clone(),
+            Flight::Fit(f) => vec![f.vehicle.omega_rad_s],
+        }
+    }
+
+    /// The vehicle's trim bounds, narrowed to a fitted model's box.
+    pub fn trim_settings(&self, d: &Description) -> TrimSettings {
+        let mut s = TrimSettings::for_vehicle(d);
+        if let Flight::Fit(f) = self {
+            let clip = |(lo, hi): (f64, f64), (blo, bhi): (f64, f64)| (lo.max(blo), hi.min(bhi));
+            s.alpha = clip(s.alpha, f.bounds[0]);
+            s.elevator = clip(s.elevator, f.bounds[2]);
+            s.fer = clip(s.fer, f.bounds[3]);
+        }
+        s
+    }
+
+    /// The fitted model's five coefficients at state `x` and controls `u`.
+    fn fitted(f: &FittedModel, x: &[f64], u: &[f64; 2]) -> Result<[f64; 5]> {
+        let air = ahv::atmosphere::us76(x[index::H])?;
+        let n = index::RIGID;
+        f.coefficients(&[
+            x[index::ALPHA],
+            x[index::V] / air.speed_of_sound,
+            u[0],
+            u[1],
+            x[n],
+            x[n + 1],
+        ])
+    }
+
+    /// Thrust coefficient at state `x` and controls `u` (the engine alone on the full
+    /// physics).
+    pub fn ct(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
+        match self {
+            Flight::Full(v) => Ok(v.engine_at(&v.engine, x, u[1])?.ct),
+            Flight::Fit(f) => Ok(Self::fitted(f, x, u)?[3]),
+        }
+    }
+
+    /// Lift-to-drag ratio at state `x` and controls `u`.
+    pub fn lift_to_drag(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
+        match self {
+            Flight::Full(v) => {
+                let f = v.forces(x, u)?;
+                Ok(f.lift / f.drag)
+            }
+            Flight::Fit(f) => {
+                let c = Self::fitted(f, x, u)?;
+                Ok(c[0] / c[1])
+            }
+        }
+    }
+}
+
+impl Model for Flight {
+    fn modes(&self) -> usize {
+        match self {
+            Flight::Full(v) => v.modes(),
+            Flight::Fit(f) => f.modes(),
+        }
+    }
+
+    fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
+        match self {
+            Flight::Full(v) => v.derivatives(x, u),
+            Flight::Fit(f) => f.derivatives(x, u),
+        }
+    }
+
+    fn derivatives_f64(&self, x: &[f64], u: &[f64; 2]) -> Result<Vec<f64>> {
+        match self {
+            Flight::Full(v) => v.derivatives_f64(x, u),
+            Flight::Fit(f) => f.derivatives_f64(x, u),
+        }
+    }
+}
