@@ -612,3 +612,152 @@ fn trim_map_and_envelope_write_their_data_and_figures() {
         .success();
     assert!(dir.join("fig10_envelope.svg").exists());
 }
+
+#[test]
+fn database_fit_and_fitted_trim_work_together_and_are_deterministic() {
+    let grid = scratch("small-grid.toml");
+    std::fs::write(
+        &grid,
+        "alpha_deg = [1.0, 3.5, 6.0]\nmach = [7.5, 8.0, 8.5]\nelevator_deg = [10.0, 13.0, 16.0]\n\
+         fer = [0.1, 0.3]\neta = [0.0, 6.0]\neta_dot_per_s = [-1.0, 1.0]\n",
+    )
+    .unwrap();
+    let db = scratch("small-db.csv");
+    let run = |threads: &str| {
+        ahv()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "database",
+                "--grid",
+                grid.to_str().unwrap(),
+                "--viscous",
+                "off",
+                "--holdout",
+                "40",
+                "--out",
+                db.to_str().unwrap(),
+                "--json",
+            ])
+            .assert()
+            .success();
+        [".csv", ".json", ".holdout.csv", ".arrow"]
+            .map(|s| std::fs::read(db.with_file_name(format!("small-db{s}"))).unwrap())
+    };
+    let one = run("1");
+    assert_eq!(
+        one,
+        run("2"),
+        "database output differs between 1 and 2 threads"
+    );
+    let csv = String::from_utf8(one[0].clone()).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 216);
+    assert!(csv.starts_with(
+        "alpha_deg,mach,elevator_deg,fer,eta,eta_dot_per_s,cl,cd,cm,ct,cn,viscous_share,status"
+    ));
+    let sidecar: Value = serde_json::from_slice(&one[1]).unwrap();
+    assert_eq!(sidecar["rows"], 216);
+    assert_eq!(sidecar["vehicle_sha256"].as_str().unwrap().len(), 64);
+    assert_eq!(&one[3][..6], b"ARROW1");
+
+    let fit = scratch("small-fit.json");
+    let f: Value = serde_json::from_str(&stdout(&[
+        "fit",
+        "--database",
+        db.to_str().unwrap(),
+        "--out",
+        fit.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap();
+    let q = f["quality"].as_array().unwrap();
+    assert_eq!(q.len(), 5);
+    for c in q {
+        assert!(c["re_holdout_percent"].as_f64().unwrap() < 5.0, "{c}");
+        assert!(c["formula"].as_str().unwrap().starts_with("C_"));
+    }
+    let trim = |extra: &[&str]| -> Value {
+        let mut args = vec!["trim", "--mach", "8", "--viscous", "off", "--json"];
+        args.extend_from_slice(extra);
+        serde_json::from_str(&stdout(&args)).unwrap()
+    };
+    let (full, fitted) = (trim(&[]), trim(&["--model", fit.to_str().unwrap()]));
+    let rel = |k: &str| (fitted[k].as_f64().unwrap() / full[k].as_f64().unwrap() - 1.0).abs();
+    assert!(rel("alpha_deg") < 0.02 && rel("elevator_deg") < 0.02 && rel("fer") < 0.05);
+    // The paper's polynomials, normalisation (A), trim at Mach 8 near literature §5.
+    let paper = trim(&["--model", "paper", "--paper-normalisation", "a"]);
+    assert!(
+        (paper["alpha_deg"].as_f64().unwrap() - 6.0).abs() < 0.5,
+        "{paper}"
+    );
+
+    let bad_grid = scratch("bad-grid.toml");
+    std::fs::write(
+        &bad_grid,
+        "alpha_deg = [5.0, 0.0]\nmach = [8.0]\nelevator_deg = [0.0]\nfer = [0.3]\neta = [0.0]\neta_dot_per_s = [0.0]\n",
+    )
+    .unwrap();
+    let other = scratch("other-vehicle.toml");
+    std::fs::write(
+        &other,
+        stdout(&["vehicle", "default"]) + "# the same numbers, another file\n",
+    )
+    .unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "database",
+                "--grid",
+                bad_grid.to_str().unwrap(),
+                "--out",
+                "x.csv",
+            ],
+            "angle of attack",
+        ),
+        (
+            vec!["database", "--grid", "/no/grid.toml", "--out", "x.csv"],
+            "/no/grid.toml",
+        ),
+        (
+            vec!["fit", "--database", "/no/db.csv", "--out", "f.json"],
+            "/no/db.csv",
+        ),
+        (
+            vec![
+                "fit",
+                "--database",
+                db.to_str().unwrap(),
+                "--vehicle",
+                other.to_str().unwrap(),
+                "--out",
+                "f.json",
+            ],
+            "another vehicle",
+        ),
+        (
+            vec!["trim", "--mach", "8", "--model", "/no/fit.json"],
+            "/no/fit.json",
+        ),
+        (
+            vec!["trim", "--mach", "8", "--model", "paper", "--modes", "2"],
+            "one bending mode",
+        ),
+        (
+            vec![
+                "trim",
+                "--mach",
+                "8",
+                "--model",
+                "paper",
+                "--paper-normalisation",
+                "c",
+            ],
+            "paper-normalisation",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = ahv().args(&args).assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

@@ -74,17 +74,43 @@ impl Polynomial {
     /// Value at normalised inputs `z`.
     #[inline]
     pub fn eval<T: Scalar>(&self, z: &[T; 6]) -> T {
-        self.terms.iter().fold(T::cst(0.0), |acc, t| {
-            let mut m = T::cst(t.coefficient);
-            for (j, &p) in t.powers.iter().enumerate() {
-                for _ in 0..p {
-                    m *= z[j];
-                }
-            }
-            acc + m
-        })
+        self.eval_powers(&Powers::new(z))
     }
 
+    /// Value from the powers of the normalised inputs, shared by several polynomials.
+    #[inline]
+    pub fn eval_powers<T: Scalar>(&self, p: &Powers<T>) -> T {
+        self.terms.iter().fold(T::cst(0.0), |acc, t| {
+            // Branch-free: z_j⁰ = 1 stands in for absent variables.
+            let f = |j: usize| p.0[j][usize::from(t.powers[j]).min(MAX_POWER)];
+            acc + (f(0) * f(1)) * (f(2) * f(3)) * (f(4) * f(5)) * t.coefficient
+        })
+    }
+}
+
+/// Highest power tabulated by [`Powers`]; higher ones are never produced by [`fit`] with
+/// `max_degree` ≤ 6.
+const MAX_POWER: usize = 6;
+
+/// `z_j^k` for k = 0…6: each monomial is then one product per variable.
+#[derive(Debug, Clone, Copy)]
+pub struct Powers<T>([[T; MAX_POWER + 1]; 6]);
+
+impl<T: Scalar> Powers<T> {
+    /// The powers of `z`.
+    #[inline]
+    pub fn new(z: &[T; 6]) -> Powers<T> {
+        Powers(std::array::from_fn(|j| {
+            let mut row = [T::cst(1.0); MAX_POWER + 1];
+            for k in 1..=MAX_POWER {
+                row[k] = row[k - 1] * z[j];
+            }
+            row
+        }))
+    }
+}
+
+impl Polynomial {
     /// The formula as text, `c₀ + c₁ α̂ − c₂ Ma·α̂ …` with `names` for the variables.
     pub fn formula(&self, names: &[&str; 6]) -> String {
         let mut s = String::new();
@@ -500,14 +526,25 @@ impl FittedModel {
                 Limit::Within(lo - pad, hi + pad),
             )?;
         }
-        let z = self.normalisation.apply(x);
+        let p = Powers::new(&self.normalisation.apply(x));
         Ok([
-            self.cl.eval(&z),
-            self.cd.eval(&z),
-            self.cm.eval(&z),
-            self.ct.eval(&z),
-            self.cn.eval(&z),
+            self.cl.eval_powers(&p),
+            self.cd.eval_powers(&p),
+            self.cm.eval_powers(&p),
+            self.ct.eval_powers(&p),
+            self.cn.eval_powers(&p),
         ])
+    }
+
+    /// `base` narrowed to the model's box in α, δe and δT.
+    pub fn trim_settings(&self, base: crate::trim::TrimSettings) -> crate::trim::TrimSettings {
+        let clip = |(lo, hi): (f64, f64), (blo, bhi): (f64, f64)| (lo.max(blo), hi.min(bhi));
+        crate::trim::TrimSettings {
+            alpha: clip(base.alpha, self.bounds[0]),
+            elevator: clip(base.elevator, self.bounds[2]),
+            fer: clip(base.fer, self.bounds[3]),
+            ..base
+        }
     }
 
     /// Forces at state `x` and controls `u` (eq. 38).
@@ -857,6 +894,71 @@ mod tests {
         assert!(
             m.coefficients(&[0.5, 8.0, 0.0, 0.6, 0.0, 0.0]).is_err(),
             "α outside the box"
+        );
+    }
+}
+
+#[cfg(test)]
+mod model_tests {
+    use super::*;
+    use crate::database::{Evaluator, Grid};
+    use crate::trim::{TrimSettings, trim};
+    use crate::vehicle::{Options, Vehicle};
+
+    #[test]
+    fn a_fitted_model_trims_close_to_the_full_physics() {
+        // A database around the Mach 8 / 25 km cruise (inviscid, one mode), fitted, then
+        // both models trimmed with the same solver.
+        let d = Description::default_vehicle();
+        let v = Vehicle::new(
+            &d,
+            Options {
+                viscous: false,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let deg = |v: &[f64]| v.iter().map(|x: &f64| x.to_radians()).collect();
+        let grid = Grid {
+            alpha: deg(&[1.0, 3.5, 6.0]),
+            mach: vec![7.5, 8.0, 8.5],
+            elevator: deg(&[10.0, 13.0, 16.0]),
+            fer: vec![0.1, 0.3],
+            eta: vec![0.0, 6.0],
+            eta_dot: vec![-1.0, 1.0],
+        };
+        let rows = Evaluator::new(&v, 25_000.0)
+            .unwrap()
+            .grid(&grid, &|| {})
+            .unwrap();
+        let inputs: Vec<[f64; 6]> = rows.iter().map(|r| r.point.to_array()).collect();
+        let outputs: Vec<[Option<f64>; 5]> = rows
+            .iter()
+            .map(|r| [Some(r.cl), Some(r.cd), r.ct.map(|_| r.cm), r.ct, Some(r.cn)])
+            .collect();
+        let (m, fits) = fit_model(
+            &inputs,
+            &outputs,
+            FitVehicle::from_description(&d, v.omega[0]),
+            &FitSettings::default(),
+        )
+        .unwrap();
+        assert!(fits.iter().all(|f| f.re_fit_percent < 2.0), "{fits:?}");
+        let s = TrimSettings::for_vehicle(&d);
+        let full = trim(&v, 8.0, 25_000.0, &v.omega, &s).unwrap();
+        let fitted = trim(&m, 8.0, 25_000.0, &v.omega, &m.trim_settings(s)).unwrap();
+        assert!(fitted.residual <= 1e-9);
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        assert!(
+            rel(fitted.alpha, full.alpha) < 0.02,
+            "{fitted:?} vs {full:?}"
+        );
+        assert!(rel(fitted.elevator, full.elevator) < 0.02);
+        assert!(rel(fitted.fer, full.fer) < 0.05);
+        // One evaluation of the fitted model's derivatives is plain arithmetic.
+        assert!(
+            m.derivatives(&fitted.state, &[fitted.elevator, fitted.fer])
+                .is_ok()
         );
     }
 }

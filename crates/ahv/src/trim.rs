@@ -70,7 +70,7 @@ pub struct Trim {
 }
 
 /// Trims `model` at Mach `mach` and altitude `altitude` (m), `frequencies` the modal ω_i
-/// for the residual scale, starting from α = 3°, δe = 0, δT = 0.3.
+/// for the residual scale, starting from α = 3°, δe = 0, δT = 0.3 (clamped into the bounds).
 ///
 /// # Errors
 /// Out-of-range flight conditions; [`Error::TrimNotFound`] naming the binding limit when the
@@ -112,6 +112,10 @@ pub fn trim<M: Model>(
         .collect();
     let lower = [s.alpha.0, s.elevator.0, s.fer.0];
     let upper = [s.alpha.1, s.elevator.1, s.fer.1];
+    // Start inside the bounds (a fitted model's box may exclude the default start).
+    for k in 0..3 {
+        z[k] = z[k].clamp(lower[k], upper[k].max(lower[k]));
+    }
     let names = [
         "angle of attack",
         "elevator deflection",

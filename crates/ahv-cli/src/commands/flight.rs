@@ -62,14 +62,11 @@ impl Flight {
 
     /// The vehicle's trim bounds, narrowed to a fitted model's box.
     pub fn trim_settings(&self, d: &Description) -> TrimSettings {
-        let mut s = TrimSettings::for_vehicle(d);
-        if let Flight::Fit(f) = self {
-            let clip = |(lo, hi): (f64, f64), (blo, bhi): (f64, f64)| (lo.max(blo), hi.min(bhi));
-            s.alpha = clip(s.alpha, f.bounds[0]);
-            s.elevator = clip(s.elevator, f.bounds[2]);
-            s.fer = clip(s.fer, f.bounds[3]);
+        let s = TrimSettings::for_vehicle(d);
+        match self {
+            Flight::Full(_) => s,
+            Flight::Fit(f) => f.trim_settings(s),
         }
-        s
     }
 
     /// The fitted model's five coefficients at state `x` and controls `u`.
