@@ -50,6 +50,12 @@ enum Command {
     Database(Box<commands::database::DatabaseArgs>),
     /// Polynomial fits of a database with term selection, RE (eq. 39) on held-out points
     Fit(commands::fit::FitArgs),
+    /// State space at a trim: A, B, C, D, named poles, zeros, participation (text, JSON, .m, .py)
+    Linearize(Box<commands::linearize::LinearizeArgs>),
+    /// Poles and δe→γ zeros against altitude or Mach (Figs. 15–16): CSV and SVG
+    PoleZero(Box<commands::linearize::PoleZeroArgs>),
+    /// Mode sensitivity: participation of each state in each pole (Tables 4–5)
+    Sensitivity(Box<commands::linearize::SensitivityArgs>),
     /// The vehicle description: print the default, check a file
     #[command(subcommand)]
     Vehicle(commands::vehicle::VehicleCommand),
@@ -109,6 +115,9 @@ fn main() -> ExitCode {
         Command::Envelope(args) => commands::trim_map::run_envelope(args),
         Command::Database(args) => commands::database::run(args),
         Command::Fit(args) => commands::fit::run(args),
+        Command::Linearize(args) => commands::linearize::run(args),
+        Command::PoleZero(args) => commands::linearize::run_pole_zero(args),
+        Command::Sensitivity(args) => commands::linearize::run_sensitivity(args),
         Command::Vehicle(cmd) => commands::vehicle::run(cmd),
         Command::Geometry(cmd) => commands::geometry::run(cmd),
     };

@@ -16,9 +16,20 @@ const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 55.0;
 
-/// A named polyline.
+/// A point marker; a series with a marker is drawn as points, not a line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// An × (poles).
+    Cross,
+    /// An open circle (zeros).
+    Circle,
+}
+
+/// A named polyline (or, with a marker, a set of points).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// Draw points with this marker instead of a line.
+    pub marker: Option<Marker>,
     /// Legend entry.
     pub name: String,
     /// Points (x, y).
@@ -161,14 +172,43 @@ impl LineChart {
                     data.line_to(p)
                 };
             }
-            doc = doc
-                .add(
+            if let Some(marker) = s.marker {
+                let mut g = Group::new()
+                    .set("stroke", colour)
+                    .set("stroke-width", 1.6)
+                    .set("fill", "none");
+                for &(x, y) in s.points.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
+                    let (px, py) = ((sx(x) * 100.0).round() / 100.0, (sy(y) * 100.0).round() / 100.0);
+                    g = match marker {
+                        Marker::Cross => g.add(
+                            Path::new().set(
+                                "d",
+                                Data::new()
+                                    .move_to((px - 4.0, py - 4.0))
+                                    .line_to((px + 4.0, py + 4.0))
+                                    .move_to((px - 4.0, py + 4.0))
+                                    .line_to((px + 4.0, py - 4.0)),
+                            ),
+                        ),
+                        Marker::Circle => g.add(
+                            svg::node::element::Circle::new()
+                                .set("cx", px)
+                                .set("cy", py)
+                                .set("r", 4),
+                        ),
+                    };
+                }
+                doc = doc.add(g);
+            } else {
+                doc = doc.add(
                     Path::new()
                         .set("fill", "none")
                         .set("stroke", colour)
                         .set("stroke-width", 2)
                         .set("d", data),
-                )
+                );
+            }
+            doc = doc
                 .add(
                     Line::new()
                         .set("x1", LEFT + 12.0)
@@ -218,10 +258,12 @@ mod tests {
             y_label: "C_D".into(),
             series: vec![
                 Series {
+                    marker: None,
                     name: "a".into(),
                     points: vec![(0.0, 1.0), (1.0, 2.0)],
                 },
                 Series {
+                    marker: None,
                     name: "b".into(),
                     points: vec![(0.0, 2.0), (1.0, f64::NAN)],
                 },

@@ -28,6 +28,7 @@ pub mod error;
 pub mod fit;
 pub mod gas;
 pub mod geometry;
+pub mod linear;
 pub mod model;
 pub mod propulsion;
 pub mod scalar;

@@ -374,10 +374,12 @@ fn drag_chart(rows: &[Row], altitude: f64) -> String {
         };
         let tag = format!("M {mach}, δe {e}°");
         series.push(Series {
+            marker: None,
             name: format!("C_D inviscid, {tag}"),
             points: pick(|r| r.cd_inviscid),
         });
         series.push(Series {
+            marker: None,
             name: format!("C_D total, {tag}"),
             points: pick(|r| r.cd),
         });

@@ -100,6 +100,7 @@ pub fn run(args: &EngineArgs) -> anyhow::Result<()> {
         let series = [0.2, 0.4, 0.6, 0.8, 1.0]
             .iter()
             .map(|&f| Series {
+                marker: None,
                 name: format!("δT = {f}"),
                 // A condition the engine cannot run (choking, unstart) is left out of the line.
                 points: (0..=20)

@@ -52,6 +52,18 @@ impl Flight {
         }
     }
 
+    /// Scales every modal frequency so that the first is `omega` (rad/s): the paper's
+    /// low-frequency structure case (Table 5, first mode at 2 Hz).
+    pub fn scale_first_mode(&mut self, omega: f64) {
+        match self {
+            Flight::Full(v) => {
+                let k = omega / v.omega[0];
+                v.omega.iter_mut().for_each(|w| *w *= k);
+            }
+            Flight::Fit(f) => f.vehicle.omega_rad_s = omega,
+        }
+    }
+
     /// Modal frequencies (rad/s).
     pub fn omega(&self) -> Vec<f64> {
         match self {

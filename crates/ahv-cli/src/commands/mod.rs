@@ -8,6 +8,7 @@ pub mod engine;
 pub mod fit;
 pub mod flight;
 pub mod geometry;
+pub mod linearize;
 pub mod response;
 pub mod simulate;
 pub mod structure;

@@ -137,6 +137,7 @@ pub fn run(args: &ResponseArgs) -> anyhow::Result<()> {
             series: cases
                 .iter()
                 .map(|c| Series {
+                    marker: None,
                     name: format!("Mach {}, {} K", c.mach, c.temperature_k),
                     points: c
                         .time_s

@@ -262,22 +262,27 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             y_label: "normalised change".into(),
             series: vec![
                 Series {
+                    marker: None,
                     name: "V".into(),
                     points: norm(|r| r.v_m_s),
                 },
                 Series {
+                    marker: None,
                     name: "α".into(),
                     points: norm(|r| r.alpha_deg),
                 },
                 Series {
+                    marker: None,
                     name: "h".into(),
                     points: norm(|r| r.altitude_m),
                 },
                 Series {
+                    marker: None,
                     name: "η₁".into(),
                     points: norm(|r| r.eta[0]),
                 },
                 Series {
+                    marker: None,
                     name: "C_T".into(),
                     points: norm(|r| r.ct),
                 },

@@ -85,6 +85,7 @@ pub fn run(args: &StructureArgs) -> anyhow::Result<()> {
             .iter()
             .enumerate()
             .map(|(i, m)| Series {
+                marker: None,
                 name: format!("mode {} ({:.2} rad/s)", i + 1, omega[i]),
                 points: (0..=200)
                     .map(|k| {

@@ -151,6 +151,7 @@ pub fn run_map(args: &MapArgs) -> anyhow::Result<()> {
             .values()
             .into_iter()
             .map(|h| Series {
+                marker: None,
                 name: format!("{:.0} km", h / 1000.0),
                 points: cells
                     .iter()
@@ -206,10 +207,12 @@ pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
         y_label: "altitude (km)".into(),
         series: vec![
             Series {
+                marker: None,
                 name: "upper edge".into(),
                 points: upper,
             },
             Series {
+                marker: None,
                 name: "lower edge".into(),
                 points: lower,
             },

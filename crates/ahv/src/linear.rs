@@ -1,0 +1,553 @@
+//! Linearization and dynamic analysis (paper §5): the state-space model at a trim, its poles
+//! named by their participation, transmission zeros, and mode sensitivity (Tables 4–5).
+//!
+//! `ẋ = A δx + B δu`, `y = C δx + D δu` about a trim, with `A = ∂f/∂x`, `B = ∂f/∂u` exact by
+//! forward-mode dual numbers (one pass per column); outputs are linear in the state, so
+//! `C` is exact and `D = 0`.
+//!
+//! Participation factors (Pérez-Arriaga, Verghese & Schweppe, IEEE Trans. PAS-101, 1982):
+//! with right eigenvectors `v_i` and left eigenvectors `w_i` (`w_iᵀ A = λ_i w_iᵀ`), the
+//! participation of state k in mode i is `p_ki = |v_ki w_ki| / Σ_k |v_ki w_ki|` — the
+//! paper's mode sensitivity, normalised so that each mode's column sums to 1. It does not
+//! depend on the states' units.
+//!
+//! Transmission zeros of a single-input single-output channel `(b, c)` are the finite
+//! generalised eigenvalues of the Rosenbrock pencil `[A b; c 0] − λ [I 0; 0 0]`
+//! (Emami-Naeini & Van Dooren, Automatica 18, 1982). With a shift σ that is not a zero,
+//! they are `λ = σ + 1/μ` for the non-zero eigenvalues μ of `(P − σN)⁻¹N`; the eigenvalues
+//! μ ≈ 0 are the zeros at infinity.
+
+use nalgebra::{Complex, DMatrix, DVector};
+use num_dual::Dual64;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::model::{Model, index};
+
+/// An output of the linear model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Output {
+    /// Flight-path angle γ = θ − α (rad).
+    FlightPath,
+    /// Speed V (m/s).
+    Speed,
+    /// Altitude h (m).
+    Altitude,
+    /// Angle of attack α (rad).
+    Alpha,
+    /// Pitch angle θ (rad).
+    Pitch,
+    /// Pitch rate Q (rad/s).
+    PitchRate,
+}
+
+impl Output {
+    /// Every output, in the default order.
+    pub const ALL: [Output; 6] = [
+        Output::FlightPath,
+        Output::Speed,
+        Output::Altitude,
+        Output::Alpha,
+        Output::Pitch,
+        Output::PitchRate,
+    ];
+
+    /// Its name with units, e.g. `gamma_rad`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Output::FlightPath => "gamma_rad",
+            Output::Speed => "V_m_s",
+            Output::Altitude => "h_m",
+            Output::Alpha => "alpha_rad",
+            Output::Pitch => "theta_rad",
+            Output::PitchRate => "Q_rad_s",
+        }
+    }
+
+    /// Its row of C.
+    fn row(self, states: usize) -> Vec<f64> {
+        let mut c = vec![0.0; states];
+        match self {
+            Output::FlightPath => {
+                c[index::THETA] = 1.0;
+                c[index::ALPHA] = -1.0;
+            }
+            Output::Speed => c[index::V] = 1.0,
+            Output::Altitude => c[index::H] = 1.0,
+            Output::Alpha => c[index::ALPHA] = 1.0,
+            Output::Pitch => c[index::THETA] = 1.0,
+            Output::PitchRate => c[index::Q] = 1.0,
+        }
+        c
+    }
+}
+
+/// State names with units, for `n` modes.
+pub fn state_names(n: usize) -> Vec<String> {
+    let mut s: Vec<String> = ["V_m_s", "alpha_rad", "Q_rad_s", "theta_rad", "h_m"]
+        .map(String::from)
+        .to_vec();
+    s.extend((1..=n).map(|i| format!("eta{i}")));
+    s.extend((1..=n).map(|i| format!("eta_dot{i}_per_s")));
+    s
+}
+
+/// Input names with units.
+pub const INPUT_NAMES: [&str; 2] = ["elevator_rad", "fer"];
+
+/// A linear time-invariant model `ẋ = Ax + Bu`, `y = Cx + Du`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    /// State matrix.
+    pub a: DMatrix<f64>,
+    /// Input matrix (columns δe, δT).
+    pub b: DMatrix<f64>,
+    /// Output matrix.
+    pub c: DMatrix<f64>,
+    /// Feedthrough (zero).
+    pub d: DMatrix<f64>,
+    /// The outputs, one per row of C.
+    pub outputs: Vec<Output>,
+}
+
+/// Linearizes `model` about state `x` and controls `u` with exact derivatives.
+///
+/// # Errors
+/// The model's errors at `(x, u)`; [`Error::NonFinite`] for a non-finite derivative.
+pub fn linearize<M: Model>(
+    model: &M,
+    x: &[f64],
+    u: &[f64; 2],
+    outputs: &[Output],
+) -> Result<StateSpace> {
+    let n = x.len();
+    let mut a = DMatrix::zeros(n, n);
+    let mut b = DMatrix::zeros(n, 2);
+    for j in 0..n + 2 {
+        let seed = |k: usize, v: f64| {
+            if k == j {
+                Dual64::from(v).derivative()
+            } else {
+                Dual64::from(v)
+            }
+        };
+        let xd: Vec<Dual64> = x.iter().enumerate().map(|(k, &v)| seed(k, v)).collect();
+        let ud = [seed(n, u[0]), seed(n + 1, u[1])];
+        let dx = model.derivatives(&xd, &ud)?;
+        for (i, d) in dx.iter().enumerate() {
+            if !d.eps.is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: "state-space derivative",
+                });
+            }
+            if j < n {
+                a[(i, j)] = d.eps;
+            } else {
+                b[(i, j - n)] = d.eps;
+            }
+        }
+    }
+    Ok(StateSpace {
+        c: DMatrix::from_fn(outputs.len(), n, |i, k| outputs[i].row(n)[k]),
+        d: DMatrix::zeros(outputs.len(), 2),
+        outputs: outputs.to_vec(),
+        a,
+        b,
+    })
+}
+
+/// `(A, B)` by central differences with steps `h·max(|x_j|, 1)` (the cross-check of
+/// [`linearize`]), in the `f64` path of the model.
+///
+/// # Errors
+/// The model's errors at the perturbed points.
+pub fn central_differences<M: Model>(
+    model: &M,
+    x: &[f64],
+    u: &[f64; 2],
+    h: f64,
+) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = x.len();
+    let mut a = DMatrix::zeros(n, n);
+    let mut b = DMatrix::zeros(n, 2);
+    for j in 0..n + 2 {
+        let base = if j < n { x[j] } else { u[j - n] };
+        let step = h * base.abs().max(1.0);
+        let eval = |s: f64| -> Result<Vec<f64>> {
+            let (mut xs, mut us) = (x.to_vec(), *u);
+            if j < n {
+                xs[j] += s;
+            } else {
+                us[j - n] += s;
+            }
+            model.derivatives(&xs, &us)
+        };
+        let (p, m) = (eval(step)?, eval(-step)?);
+        for i in 0..n {
+            let d = (p[i] - m[i]) / (2.0 * step);
+            if j < n {
+                a[(i, j)] = d;
+            } else {
+                b[(i, j - n)] = d;
+            }
+        }
+    }
+    Ok((a, b))
+}
+
+/// One eigenvalue with its right and left eigenvectors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// λ (1/s).
+    pub eigenvalue: Complex<f64>,
+    /// Undamped natural frequency |λ| (rad/s).
+    pub frequency: f64,
+    /// Damping ratio −Re λ/|λ| (1 for a stable real pole, −1 for an unstable one).
+    pub damping: f64,
+    /// Participation of each state, summing to 1.
+    pub participation: Vec<f64>,
+    /// What the participation says the mode is.
+    pub kind: ModeKind,
+}
+
+/// The names of the longitudinal modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeKind {
+    /// α and Q dominate.
+    ShortPeriod,
+    /// V and θ dominate.
+    Phugoid,
+    /// h dominates.
+    Altitude,
+    /// The bending modes dominate.
+    Aeroelastic,
+    /// Not a flight model (fewer than the five rigid-body states).
+    Other,
+}
+
+impl ModeKind {
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::ShortPeriod => "short period",
+            ModeKind::Phugoid => "phugoid",
+            ModeKind::Altitude => "altitude",
+            ModeKind::Aeroelastic => "aeroelastic",
+            ModeKind::Other => "other",
+        }
+    }
+}
+
+/// The kind of a mode from its participation: the state group with the largest share
+/// (α+Q short period, V+θ+h the slow modes, η+η̇ aeroelastic); a slow mode is the
+/// phugoid when oscillatory and the altitude mode when real (the convention of
+/// Bolender–Doman and the paper: the altitude mode is the slow real pole of the h–V
+/// coupling through the density gradient).
+fn classify(p: &[f64], oscillatory: bool) -> ModeKind {
+    if p.len() < index::RIGID {
+        return ModeKind::Other;
+    }
+    let slow = if oscillatory {
+        ModeKind::Phugoid
+    } else {
+        ModeKind::Altitude
+    };
+    let groups = [
+        (ModeKind::ShortPeriod, p[index::ALPHA] + p[index::Q]),
+        (slow, p[index::V] + p[index::THETA] + p[index::H]),
+        (ModeKind::Aeroelastic, p[index::RIGID..].iter().sum()),
+    ];
+    groups
+        .iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(slow, |g| g.0)
+}
+
+/// Solves `(M − λI) v = 0` for a unit eigenvector by inverse iteration (λ nudged off the
+/// spectrum so the shifted matrix is invertible).
+fn eigenvector(m: &DMatrix<Complex<f64>>, lambda: Complex<f64>) -> Option<DVector<Complex<f64>>> {
+    let n = m.nrows();
+    let scale = m.iter().map(|v| v.norm()).fold(0.0, f64::max).max(1.0);
+    let shift = lambda + Complex::new(scale * 1e-10, scale * 1e-10);
+    let shifted = m - DMatrix::<Complex<f64>>::identity(n, n) * shift;
+    let lu = shifted.lu();
+    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..4 {
+        v = lu.solve(&v)?;
+        let norm = v.norm();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
+        }
+        v /= Complex::new(norm, 0.0);
+    }
+    Some(v)
+}
+
+/// Balances `a` by a diagonal similarity `D⁻¹AD` (powers of two, Parlett–Reinsch) so that
+/// eigenvectors of states with very different units (m, rad, m/s) are computed accurately.
+fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+    let n = a.nrows();
+    let mut m = a.clone();
+    let mut d = vec![1.0; n];
+    for _ in 0..50 {
+        let mut done = true;
+        for i in 0..n {
+            let c: f64 = (0..n).filter(|&k| k != i).map(|k| m[(k, i)].abs()).sum();
+            let r: f64 = (0..n).filter(|&k| k != i).map(|k| m[(i, k)].abs()).sum();
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / 2.0 {
+                cc *= 2.0;
+                rr /= 2.0;
+                f *= 2.0;
+            }
+            while cc > rr * 2.0 {
+                cc /= 2.0;
+                rr *= 2.0;
+                f /= 2.0;
+            }
+            if (cc + rr) < 0.95 * (c + r) {
+                done = false;
+                d[i] *= f;
+                for k in 0..n {
+                    m[(i, k)] /= f;
+                    m[(k, i)] *= f;
+                }
+            }
+        }
+        if done {
+            break;
+        }
+    }
+    (m, d)
+}
+
+/// Poles of `a` with damping, frequency, participation factors and names, sorted by
+/// decreasing frequency.
+///
+/// # Errors
+/// [`Error::NonFinite`] where an eigenvector cannot be found (a defective matrix).
+pub fn modes(a: &DMatrix<f64>) -> Result<Vec<Mode>> {
+    let n = a.nrows();
+    let (bal, _) = balance(a);
+    let eig = bal.clone().complex_eigenvalues();
+    let mc = bal.map(|v| Complex::new(v, 0.0));
+    let mt = mc.transpose();
+    let mut out = Vec::with_capacity(n);
+    for &lambda in eig.iter() {
+        let fail = || Error::NonFinite {
+            quantity: "eigenvector",
+        };
+        let v = eigenvector(&mc, lambda).ok_or_else(fail)?;
+        let w = eigenvector(&mt, lambda).ok_or_else(fail)?;
+        // In balanced coordinates ṽ = D⁻¹v and w̃ = Dw: the products ṽ_k w̃_k are v_k w_k.
+        let raw: Vec<f64> = (0..n).map(|k| (v[k] * w[k]).norm()).collect();
+        let total: f64 = raw.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            return Err(fail());
+        }
+        let participation: Vec<f64> = raw.iter().map(|p| p / total).collect();
+        let frequency = lambda.norm();
+        out.push(Mode {
+            eigenvalue: lambda,
+            frequency,
+            damping: if frequency > 0.0 {
+                -lambda.re / frequency
+            } else {
+                1.0
+            },
+            kind: classify(&participation, lambda.im.abs() > 1e-12 * frequency.max(1e-300)),
+            participation,
+        });
+    }
+    out.sort_by(|x, y| {
+        y.frequency
+            .total_cmp(&x.frequency)
+            .then(x.eigenvalue.im.total_cmp(&y.eigenvalue.im))
+    });
+    Ok(out)
+}
+
+/// Transmission zeros of the channel from input column `b` to output row `c` (module
+/// docs), sorted by increasing magnitude.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a channel that is identically zero (`c Aᵏ b = 0` for all k).
+pub fn siso_zeros(a: &DMatrix<f64>, b: &[f64], c: &[f64]) -> Result<Vec<Complex<f64>>> {
+    let n = a.nrows();
+    let (bal, d) = balance(a);
+    // The same similarity on b and c leaves the zeros unchanged.
+    let b = DVector::from_fn(n, |i, _| b[i] / d[i]);
+    let c = DVector::from_fn(n, |i, _| c[i] * d[i]);
+    // Relative degree r: the first k with c Aᵏ⁻¹ b ≠ 0; the rows c Aʲ (j < r) span the
+    // output and its first r − 1 derivatives.
+    let a_norm = bal.norm().max(1e-300);
+    let mut rows: Vec<DVector<f64>> = vec![c.clone()];
+    let mut markov = c.dot(&b);
+    while markov.abs() <= 1e-12 * c.norm() * b.norm() * a_norm.powi(rows.len() as i32 - 1) {
+        if rows.len() == n {
+            return Err(Error::NonFinite {
+                quantity: "transmission zeros of an identically zero channel",
+            });
+        }
+        let next = bal.transpose() * rows[rows.len() - 1].clone();
+        markov = next.dot(&b);
+        rows.push(next);
+    }
+    let r = rows.len();
+    let last = bal.transpose() * rows[r - 1].clone(); // (c Aʳ)ᵀ
+    // Zero dynamics: u = −(c Aʳ x)/(c Aʳ⁻¹ b) keeps x in ker[c; …; c Aʳ⁻¹], where the
+    // closed loop A − b c Aʳ/(c Aʳ⁻¹ b) has the zeros as eigenvalues.
+    let closed = &bal - &b * last.transpose() / markov;
+    // Orthonormal basis of that kernel: orthonormalise the rows, then complete with unit
+    // vectors and keep what is left over.
+    let mut basis: Vec<DVector<f64>> = vec![];
+    let orth = |mut v: DVector<f64>, basis: &mut Vec<DVector<f64>>| -> Option<DVector<f64>> {
+        let n0 = v.norm();
+        for _ in 0..2 {
+            for q in basis.iter() {
+                let s = q.dot(&v);
+                v -= q * s;
+            }
+        }
+        let norm = v.norm();
+        (norm > 1e-8 * n0).then(|| v / norm)
+    };
+    for row in &rows {
+        if let Some(q) = orth(row.clone(), &mut basis) {
+            basis.push(q);
+        }
+    }
+    let span = basis.len();
+    for i in 0..n {
+        if basis.len() == n {
+            break;
+        }
+        let e = DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
+        if let Some(q) = orth(e, &mut basis) {
+            basis.push(q);
+        }
+    }
+    if n == span {
+        return Ok(vec![]);
+    }
+    let kernel = DMatrix::from_columns(&basis[span..]);
+    let reduced = kernel.transpose() * closed * &kernel;
+    let mut zeros: Vec<Complex<f64>> = reduced.complex_eigenvalues().iter().copied().collect();
+    zeros.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
+    Ok(zeros)
+}
+
+/// The largest disagreement between exact and central-difference Jacobians, column by
+/// column: `max_j ‖exact_j − fd_j‖∞ / ‖exact_j‖∞` (a column of zeros compares absolutely).
+/// Per entry would be swamped by round-off in entries many orders below their column.
+pub fn derivative_disagreement(exact: &DMatrix<f64>, fd: &DMatrix<f64>) -> f64 {
+    (0..exact.ncols())
+        .map(|j| {
+            let scale = exact.column(j).amax();
+            let diff = (exact.column(j) - fd.column(j)).amax();
+            if scale > 0.0 { diff / scale } else { diff }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Everything §5 asks of one trim: the state space, the named poles with participation,
+/// and the transmission zeros from δe to γ and from δT to V.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// The linear model (outputs [`Output::ALL`]).
+    pub state_space: StateSpace,
+    /// Poles, by decreasing frequency.
+    pub modes: Vec<Mode>,
+    /// Zeros of δe → γ.
+    pub elevator_to_flight_path: Vec<Complex<f64>>,
+    /// Zeros of δT → V.
+    pub fer_to_speed: Vec<Complex<f64>>,
+    /// [`derivative_disagreement`] of A and B against central differences, the best of
+    /// steps 1e-5, 1e-6 and 1e-7 (relative to max(|x_j|, 1)).
+    pub derivative_check: f64,
+}
+
+/// Linearizes `model` at `x`, `u` (a trim) and analyses it.
+///
+/// # Errors
+/// As [`linearize`], [`modes`] and [`siso_zeros`].
+pub fn analyse<M: Model>(model: &M, x: &[f64], u: &[f64; 2]) -> Result<Analysis> {
+    let ss = linearize(model, x, u, &Output::ALL)?;
+    // The best of three steps: too large a step straddles the kinks where a panel turns
+    // from windward to leeward (the Cp laws differ in slope there), too small a step
+    // drowns in round-off.
+    let mut check = f64::INFINITY;
+    for h in [1e-5, 1e-6, 1e-7] {
+        let (fa, fb) = central_differences(model, x, u, h)?;
+        check = check.min(derivative_disagreement(&ss.a, &fa).max(derivative_disagreement(&ss.b, &fb)));
+    }
+    let col = |m: &DMatrix<f64>, j: usize| -> Vec<f64> { m.column(j).iter().copied().collect() };
+    let row = |m: &DMatrix<f64>, i: usize| -> Vec<f64> { m.row(i).iter().copied().collect() };
+    Ok(Analysis {
+        modes: modes(&ss.a)?,
+        elevator_to_flight_path: siso_zeros(&ss.a, &col(&ss.b, 0), &row(&ss.c, 0))?,
+        fer_to_speed: siso_zeros(&ss.a, &col(&ss.b, 1), &row(&ss.c, 1))?,
+        derivative_check: check,
+        state_space: ss,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Companion matrix of s³ + a2 s² + a1 s + a0 with b = e3: the transfer function from
+    /// u to y = c·x is (c0 + c1 s + c2 s²)/(s³ + a2 s² + a1 s + a0).
+    fn companion(a: [f64; 3]) -> DMatrix<f64> {
+        DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, -a[0], -a[1], -a[2]])
+    }
+
+    #[test]
+    fn poles_of_a_hand_built_system() {
+        // (s + 1)(s² + 0.4 s + 4): poles −1 and −0.2 ± 1.98i (ω = 2, ζ = 0.1).
+        let a = companion([4.0, 4.4, 1.4]);
+        let m = modes(&a).unwrap();
+        assert_eq!(m.len(), 3);
+        assert!((m[0].frequency - 2.0).abs() < 1e-10 && (m[0].damping - 0.1).abs() < 1e-10);
+        assert!((m[2].eigenvalue.re + 1.0).abs() < 1e-10 && m[2].damping == 1.0);
+        for mode in &m {
+            let s: f64 = mode.participation.iter().sum();
+            assert!((s - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn participation_of_a_decoupled_system_is_the_identity() {
+        let a = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -3.0]);
+        let m = modes(&a).unwrap();
+        assert!((m[0].participation[1] - 1.0).abs() < 1e-12);
+        assert!((m[1].participation[0] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zeros_of_known_transfer_functions() {
+        let a = companion([6.0, 11.0, 6.0]); // (s+1)(s+2)(s+3)
+        let b = [0.0, 0.0, 1.0];
+        // (s − 2)(s + 5) = s² + 3s − 10: a non-minimum-phase zero at +2.
+        let z = siso_zeros(&a, &b, &[-10.0, 3.0, 1.0]).unwrap();
+        assert_eq!(z.len(), 2, "{z:?}");
+        assert!((z[0].re - 2.0).abs() < 1e-9 && z[0].im.abs() < 1e-9);
+        assert!((z[1].re + 5.0).abs() < 1e-9);
+        // s² + 2s + 5: zeros −1 ± 2i.
+        let z = siso_zeros(&a, &b, &[5.0, 2.0, 1.0]).unwrap();
+        assert_eq!(z.len(), 2);
+        assert!(z.iter().all(|z| (z.re + 1.0).abs() < 1e-9 && (z.im.abs() - 2.0).abs() < 1e-9));
+        // A constant numerator: no finite zero.
+        assert!(siso_zeros(&a, &b, &[1.0, 0.0, 0.0]).unwrap().is_empty());
+        // Relative degree 1 with a zero at −4: s + 4.
+        let z = siso_zeros(&a, &b, &[4.0, 1.0, 0.0]).unwrap();
+        assert_eq!(z.len(), 1);
+        assert!((z[0].re + 4.0).abs() < 1e-9);
+    }
+}
