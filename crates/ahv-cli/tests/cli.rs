@@ -761,3 +761,100 @@ fn database_fit_and_fitted_trim_work_together_and_are_deterministic() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn linearize_exports_the_state_space_and_the_pole_structure() {
+    let j: Value = serde_json::from_str(&stdout(&["linearize", "--mach", "8", "--json"])).unwrap();
+    for k in [
+        "A",
+        "B",
+        "C",
+        "D",
+        "states",
+        "inputs",
+        "outputs",
+        "poles",
+        "zeros",
+        "participation",
+    ] {
+        assert!(j.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(j["A"].as_array().unwrap().len(), 7);
+    assert_eq!(j["B"][0].as_array().unwrap().len(), 2);
+    assert_eq!(j["outputs"][0], "gamma_rad");
+    let kinds: Vec<&str> = j["poles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["kind"].as_str().unwrap())
+        .collect();
+    for k in ["short period", "phugoid", "altitude", "aeroelastic"] {
+        assert!(kinds.contains(&k), "{kinds:?}");
+    }
+    assert!(
+        j["zeros"]["elevator_to_gamma"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|z| z["right_half_plane"] == true)
+    );
+    for row in j["participation"].as_array().unwrap() {
+        let s: f64 = row
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .sum();
+        assert!((s - 1.0).abs() < 1e-9);
+    }
+    assert!(j["derivative_check_max_rel"].as_f64().unwrap() < 1e-6);
+    let m = stdout(&["linearize", "--mach", "8", "--format", "m"]);
+    assert!(m.contains("sys = ss(A, B, C, D, 'StateName', {'V_m_s'"));
+    let py = stdout(&["linearize", "--mach", "8", "--format", "py"]);
+    assert!(py.contains("import control") && py.contains("control.ss(A, B, C, D"));
+    let table = stdout(&["sensitivity", "--first-mode-hz", "2"]);
+    assert!(
+        table.contains("AE 12.") && table.contains("eta_dot1_per_s"),
+        "{table}"
+    );
+
+    let dir = scratch("pz");
+    let out: Value = serde_json::from_str(&stdout(&[
+        "pole-zero",
+        "--sweep",
+        "altitude",
+        "24000:26000:1000",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap();
+    assert!(out["skipped"].as_array().unwrap().is_empty());
+    let csv = std::fs::read_to_string(dir.join("pole_zero.csv")).unwrap();
+    assert!(csv.starts_with("mach,altitude_m,kind,name,re,im"));
+    assert!(
+        std::fs::read_to_string(dir.join("pole_zero.svg"))
+            .unwrap()
+            .contains("<circle")
+    );
+    for (args, needle) in [
+        (
+            vec!["pole-zero", "--sweep", "speed", "1:2:1", "--out", "x"],
+            "speed",
+        ),
+        (
+            vec!["pole-zero", "--sweep", "mach", "9:7:1", "--out", "x"],
+            "inverted",
+        ),
+        (
+            vec!["linearize", "--mach", "8", "--first-mode-hz", "-2"],
+            "first-mode-hz",
+        ),
+        (vec!["linearize", "--mach", "8", "--format", "xml"], "xml"),
+    ] {
+        let out = ahv().args(&args).assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

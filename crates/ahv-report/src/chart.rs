@@ -177,8 +177,15 @@ impl LineChart {
                     .set("stroke", colour)
                     .set("stroke-width", 1.6)
                     .set("fill", "none");
-                for &(x, y) in s.points.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
-                    let (px, py) = ((sx(x) * 100.0).round() / 100.0, (sy(y) * 100.0).round() / 100.0);
+                for &(x, y) in s
+                    .points
+                    .iter()
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                {
+                    let (px, py) = (
+                        (sx(x) * 100.0).round() / 100.0,
+                        (sy(y) * 100.0).round() / 100.0,
+                    );
                     g = match marker {
                         Marker::Cross => g.add(
                             Path::new().set(

@@ -361,7 +361,10 @@ pub fn modes(a: &DMatrix<f64>) -> Result<Vec<Mode>> {
             } else {
                 1.0
             },
-            kind: classify(&participation, lambda.im.abs() > 1e-12 * frequency.max(1e-300)),
+            kind: classify(
+                &participation,
+                lambda.im.abs() > 1e-12 * frequency.max(1e-300),
+            ),
             participation,
         });
     }
@@ -438,7 +441,15 @@ pub fn siso_zeros(a: &DMatrix<f64>, b: &[f64], c: &[f64]) -> Result<Vec<Complex<
     }
     let kernel = DMatrix::from_columns(&basis[span..]);
     let reduced = kernel.transpose() * closed * &kernel;
-    let mut zeros: Vec<Complex<f64>> = reduced.complex_eigenvalues().iter().copied().collect();
+    // Parts below round-off of the balanced matrix are zero (γ's zero at the origin: every
+    // equilibrium has γ = 0, so δe → γ has no DC gain).
+    let tiny = 1e-10 * a_norm;
+    let snap = |v: f64| if v.abs() < tiny { 0.0 } else { v };
+    let mut zeros: Vec<Complex<f64>> = reduced
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| Complex::new(snap(z.re), snap(z.im)))
+        .collect();
     zeros.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
     Ok(zeros)
 }
@@ -485,7 +496,8 @@ pub fn analyse<M: Model>(model: &M, x: &[f64], u: &[f64; 2]) -> Result<Analysis>
     let mut check = f64::INFINITY;
     for h in [1e-5, 1e-6, 1e-7] {
         let (fa, fb) = central_differences(model, x, u, h)?;
-        check = check.min(derivative_disagreement(&ss.a, &fa).max(derivative_disagreement(&ss.b, &fb)));
+        check =
+            check.min(derivative_disagreement(&ss.a, &fa).max(derivative_disagreement(&ss.b, &fb)));
     }
     let col = |m: &DMatrix<f64>, j: usize| -> Vec<f64> { m.column(j).iter().copied().collect() };
     let row = |m: &DMatrix<f64>, i: usize| -> Vec<f64> { m.row(i).iter().copied().collect() };
@@ -496,6 +508,60 @@ pub fn analyse<M: Model>(model: &M, x: &[f64], u: &[f64; 2]) -> Result<Analysis>
         derivative_check: check,
         state_space: ss,
     })
+}
+
+#[cfg(test)]
+mod vehicle_tests {
+    use super::*;
+    use crate::description::Description;
+    use crate::trim::{TrimSettings, trim};
+    use crate::vehicle::{Options, Vehicle};
+
+    #[test]
+    fn the_default_vehicle_at_mach_8_has_the_papers_pole_structure() {
+        let d = Description::default_vehicle();
+        let v = Vehicle::new(
+            &d,
+            Options {
+                viscous: false,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let t = trim(&v, 8.0, 25_000.0, &v.omega, &TrimSettings::for_vehicle(&d)).unwrap();
+        let a = analyse(&v, &t.state, &[t.elevator, t.fer]).unwrap();
+        assert!(a.derivative_check < 1e-6, "{}", a.derivative_check);
+        let of = |k: ModeKind| -> Vec<&Mode> { a.modes.iter().filter(|m| m.kind == k).collect() };
+        // A real short-period pair of nearly equal magnitude and opposite sign.
+        let sp = of(ModeKind::ShortPeriod);
+        assert_eq!(sp.len(), 2);
+        assert!(sp.iter().all(|m| m.eigenvalue.im == 0.0));
+        let (r0, r1) = (sp[0].eigenvalue.re, sp[1].eigenvalue.re);
+        assert!(
+            r0 * r1 < 0.0 && (r0.abs() / r1.abs() - 1.0).abs() < 0.2,
+            "{r0} {r1}"
+        );
+        // A lightly damped phugoid, a slow altitude mode, an aeroelastic pair near ω₁.
+        let ph = of(ModeKind::Phugoid);
+        assert_eq!(ph.len(), 2);
+        assert!(ph[0].damping.abs() < 0.05 && ph[0].frequency < 0.1);
+        let alt = of(ModeKind::Altitude);
+        assert_eq!(alt.len(), 1);
+        assert!(alt[0].frequency < ph[0].frequency);
+        let ae = of(ModeKind::Aeroelastic);
+        assert_eq!(ae.len(), 2);
+        assert!((ae[0].frequency / v.omega[0] - 1.0).abs() < 0.1 && ae[0].damping > 0.0);
+        // A right-half-plane zero from δe to γ, and γ's zero at the origin.
+        assert!(
+            a.elevator_to_flight_path
+                .iter()
+                .any(|z| z.re > 1.0 && z.im == 0.0)
+        );
+        assert!(a.elevator_to_flight_path.iter().any(|z| z.norm() == 0.0));
+        for m in &a.modes {
+            assert!((m.participation.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -542,7 +608,10 @@ mod tests {
         // s² + 2s + 5: zeros −1 ± 2i.
         let z = siso_zeros(&a, &b, &[5.0, 2.0, 1.0]).unwrap();
         assert_eq!(z.len(), 2);
-        assert!(z.iter().all(|z| (z.re + 1.0).abs() < 1e-9 && (z.im.abs() - 2.0).abs() < 1e-9));
+        assert!(
+            z.iter()
+                .all(|z| (z.re + 1.0).abs() < 1e-9 && (z.im.abs() - 2.0).abs() < 1e-9)
+        );
         // A constant numerator: no finite zero.
         assert!(siso_zeros(&a, &b, &[1.0, 0.0, 0.0]).unwrap().is_empty());
         // Relative degree 1 with a zero at −4: s + 4.

@@ -70,7 +70,8 @@ pub struct Trim {
 }
 
 /// Trims `model` at Mach `mach` and altitude `altitude` (m), `frequencies` the modal ω_i
-/// for the residual scale, starting from α = 3°, δe = 0, δT = 0.3 (clamped into the bounds).
+/// for the residual scale, starting from α = 3°, δe = 0, δT = 0.3 (clamped into the bounds)
+/// and, should that stall, from three other guesses.
 ///
 /// # Errors
 /// Out-of-range flight conditions; [`Error::TrimNotFound`] naming the binding limit when the
@@ -81,6 +82,45 @@ pub fn trim<M: Model>(
     altitude: f64,
     frequencies: &[f64],
     s: &TrimSettings,
+) -> Result<Trim> {
+    // The default guess, then a few others: a Newton iteration from a poor start can stall
+    // in a valley of the residual (Mach 7 at 25 km from α = 3°, δe = 0, for instance).
+    let first = trim_from(model, mach, altitude, frequencies, s, None);
+    if !matches!(&first, Err(Error::TrimNotFound { reason, .. }) if !reason.contains("limit")) {
+        return first;
+    }
+    let n = model.modes();
+    for (a, e, f) in [(4.0f64, 12.0f64, 0.2), (6.0, 15.0, 0.3), (2.0, 5.0, 0.5)] {
+        let guess = Trim {
+            mach,
+            altitude,
+            alpha: a.to_radians(),
+            elevator: e.to_radians(),
+            fer: f,
+            eta: vec![0.0; n],
+            state: vec![],
+            residual: f64::INFINITY,
+            iterations: 0,
+        };
+        if let Ok(t) = trim_from(model, mach, altitude, frequencies, s, Some(&guess)) {
+            return Ok(t);
+        }
+    }
+    first
+}
+
+/// [`trim`] starting from `start` (a neighbouring trim, for continuation along a sweep)
+/// instead of the default guess.
+///
+/// # Errors
+/// As [`trim`].
+pub fn trim_from<M: Model>(
+    model: &M,
+    mach: f64,
+    altitude: f64,
+    frequencies: &[f64],
+    s: &TrimSettings,
+    start: Option<&Trim>,
 ) -> Result<Trim> {
     check("Mach number", mach, Limit::Above(1.0))?;
     let air = us76(altitude)?;
@@ -106,10 +146,16 @@ pub fn trim<M: Model>(
         r.extend((0..n).map(|i| dx[index::RIGID + n + i]));
         Ok(r.into_iter().zip(&scales).map(|(ri, k)| ri * *k).collect())
     };
-    let mut z: Vec<f64> = [3f64.to_radians(), 0.0, 0.3]
-        .into_iter()
-        .chain(std::iter::repeat_n(0.0, n))
-        .collect();
+    let mut z: Vec<f64> = match start {
+        Some(t) if t.eta.len() == n => [t.alpha, t.elevator, t.fer]
+            .into_iter()
+            .chain(t.eta.iter().copied())
+            .collect(),
+        _ => [3f64.to_radians(), 0.0, 0.3]
+            .into_iter()
+            .chain(std::iter::repeat_n(0.0, n))
+            .collect(),
+    };
     let lower = [s.alpha.0, s.elevator.0, s.fer.0];
     let upper = [s.alpha.1, s.elevator.1, s.fer.1];
     // Start inside the bounds (a fitted model's box may exclude the default start).

@@ -64,6 +64,14 @@ impl Flight {
         }
     }
 
+    /// Lifts the engine's operating limits (q, ṁ) of the full physics; a fitted model has
+    /// none.
+    pub fn lift_engine_limits(&mut self) {
+        if let Flight::Full(v) = self {
+            v.engine = v.engine.without_operating_limits();
+        }
+    }
+
     /// Modal frequencies (rad/s).
     pub fn omega(&self) -> Vec<f64> {
         match self {

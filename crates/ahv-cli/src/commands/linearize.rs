@@ -31,8 +31,12 @@ pub struct PointArgs {
     #[arg(long, value_enum, default_value = "off")]
     viscous: OnOff,
     /// Scale the modal frequencies so that the first is this many Hz (Table 5: 2)
-    #[arg(long, value_name = "HZ", value_parser = finite)]
+    #[arg(long, value_name = "HZ", value_parser = finite, allow_negative_numbers = true)]
     first_mode_hz: Option<f64>,
+    /// The engine's operating limits (dynamic pressure, mass flow): "off" analyses trims
+    /// outside the scramjet envelope too (the paper's Fig. 15 reaches q = 181 kPa at 22 km)
+    #[arg(long, value_enum, default_value = "on")]
+    engine_limits: OnOff,
     /// Vehicle file (TOML); the embedded default vehicle when omitted
     #[arg(long, value_name = "FILE")]
     vehicle: Option<PathBuf>,
@@ -139,7 +143,7 @@ fn zeros(z: &[Complex<f64>]) -> Vec<Zero> {
         .map(|z| Zero {
             re: z.re,
             im: z.im,
-            right_half_plane: z.re > 0.0,
+            right_half_plane: z.re > 0.0, // exact zeros are snapped to 0 by the library
         })
         .collect()
 }
@@ -154,6 +158,9 @@ fn analysis_at(p: &PointArgs, mach: f64, altitude: f64) -> anyhow::Result<(Trim,
         ..Options::default()
     };
     let mut m = Flight::new(&p.model, &d, options)?;
+    if p.engine_limits == OnOff::Off {
+        m.lift_engine_limits();
+    }
     if let Some(hz) = p.first_mode_hz {
         if hz <= 0.0 {
             return Err(crate::bad_input(anyhow::anyhow!(
@@ -208,7 +215,12 @@ fn to_json(mach: f64, altitude: f64, t: &Trim, a: &Analysis, n: usize) -> Linear
 fn matlab_matrix(m: &[Vec<f64>]) -> String {
     let body: Vec<String> = m
         .iter()
-        .map(|r| r.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(" "))
+        .map(|r| {
+            r.iter()
+                .map(|v| format!("{v:e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
         .collect();
     format!("[{}]", body.join("; "))
 }
@@ -219,7 +231,10 @@ fn python_matrix(m: &[Vec<f64>]) -> String {
         .map(|r| {
             format!(
                 "[{}]",
-                r.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", ")
+                r.iter()
+                    .map(|v| format!("{v:e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         })
         .collect();
@@ -276,7 +291,11 @@ fn fmt_complex(re: f64, im: f64) -> String {
     if im.abs() < 1e-12 * re.abs().max(1.0) {
         format!("{re:.5e}")
     } else {
-        format!("{re:.5e} {} {:.5e}i", if im < 0.0 { "−" } else { "+" }, im.abs())
+        format!(
+            "{re:.5e} {} {:.5e}i",
+            if im < 0.0 { "−" } else { "+" },
+            im.abs()
+        )
     }
 }
 
@@ -288,7 +307,11 @@ fn participation_table(j: &LinearJson) -> String {
     let mut s = format!("{:<16}", "state");
     for &k in &cols {
         let p = &j.poles[k];
-        let _ = write!(s, " {:>14}", format!("{} {:.3}", short(p.kind), p.frequency_rad_s));
+        let _ = write!(
+            s,
+            " {:>14}",
+            format!("{} {:.3}", short(p.kind), p.frequency_rad_s)
+        );
     }
     s.push('\n');
     for (i, name) in j.states.iter().enumerate() {
@@ -336,7 +359,11 @@ fn text(j: &LinearJson) -> String {
                 s,
                 "  {}{}",
                 fmt_complex(z.re, z.im),
-                if z.right_half_plane { "  (right half plane)" } else { "" }
+                if z.right_half_plane {
+                    "  (right half plane)"
+                } else {
+                    ""
+                }
             );
         }
     }
@@ -456,16 +483,18 @@ struct PzRow {
 
 /// Runs `ahv pole-zero`.
 pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
-    let what = Swept::from_str(&args.sweep[0], true)
-        .map_err(|_| crate::bad_input(anyhow::anyhow!(
+    let what = Swept::from_str(&args.sweep[0], true).map_err(|_| {
+        crate::bad_input(anyhow::anyhow!(
             "--sweep takes 'altitude' or 'mach', not '{}'",
             args.sweep[0]
-        )))?;
+        ))
+    })?;
     let range: Sweep = sweep(&args.sweep[1])
         .map_err(|e| crate::bad_input(anyhow::anyhow!("--sweep {}: {e}", args.sweep[0])))?;
     let values = range.values();
     let bar = crate::progress::bar(values.len() as u64, "pole-zero", args.json);
-    let results: Vec<(f64, f64, Trim, Analysis)> = {
+    type Point = (f64, f64, anyhow::Result<(Trim, Analysis)>);
+    let all: Vec<Point> = {
         use rayon::prelude::*;
         values
             .par_iter()
@@ -474,14 +503,29 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
                     Swept::Altitude => (args.mach, v),
                     Swept::Mach => (v, args.altitude),
                 };
-                let r = analysis_at(&args.point, mach, altitude)
-                    .with_context(|| format!("at Mach {mach}, {altitude} m"));
+                let r = analysis_at(&args.point, mach, altitude);
                 bar.inc(1);
-                r.map(|(t, a)| (mach, altitude, t, a))
+                (mach, altitude, r)
             })
-            .collect::<anyhow::Result<_>>()?
+            .collect()
     };
     bar.finish_and_clear();
+    // A point that does not trim is reported and left out; bad input stops everything.
+    let mut results = vec![];
+    let mut skipped = vec![];
+    for (mach, altitude, r) in all {
+        match r {
+            Ok((t, a)) => results.push((mach, altitude, t, a)),
+            Err(e) if e.downcast_ref::<crate::BadInput>().is_some() => return Err(e),
+            Err(e) => skipped.push(format!("Mach {mach} at {altitude} m: {e:#}")),
+        }
+    }
+    if results.is_empty() {
+        return Err(anyhow::anyhow!(
+            "no point of the sweep could be analysed; first: {}",
+            skipped.first().map_or("", String::as_str)
+        ));
+    }
     let mut rows = vec![];
     for (mach, altitude, _, a) in &results {
         for m in &a.modes {
@@ -507,7 +551,11 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
     }
     let mut csv = String::from("mach,altitude_m,kind,name,re,im\n");
     for r in &rows {
-        let _ = writeln!(csv, "{},{},{},{},{},{}", r.mach, r.altitude_m, r.kind, r.name, r.re, r.im);
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            r.mach, r.altitude_m, r.kind, r.name, r.re, r.im
+        );
     }
     // Fig. 15/16: the rigid-body poles and the δe → γ zeros near the origin (the
     // aeroelastic pair lies an order of magnitude out, in the CSV).
@@ -541,15 +589,22 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
         title,
         x_label: "real part (1/s)".into(),
         y_label: "imaginary part (rad/s)".into(),
-        series: vec![series("pole", Marker::Cross), series("zero", Marker::Circle)],
+        series: vec![
+            series("pole", Marker::Cross),
+            series("zero", Marker::Circle),
+        ],
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create '{}'", args.out.display()))?;
     write_atomic(&args.out.join("pole_zero.csv"), csv.as_bytes())?;
     write_atomic(&args.out.join("pole_zero.svg"), chart.to_svg().as_bytes())?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        let v = serde_json::json!({ "rows": rows, "skipped": skipped });
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        for s in &skipped {
+            println!("skipped {s}");
+        }
         for (mach, altitude, _, a) in &results {
             let sp: Vec<String> = a
                 .modes
