@@ -37,6 +37,7 @@ pub mod structure;
 pub mod thermal;
 pub mod trim;
 pub mod vehicle;
+pub mod winged_cone;
 
 pub use error::{Error, Limit, Result};
 pub use scalar::Scalar;

@@ -67,13 +67,22 @@ pub struct Forces<T> {
 }
 
 /// Gravity model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gravity {
     /// Constant g₀ over a flat earth (the paper's eq. 37).
     FlatEarth,
     /// Inverse-square g(h) = g₀(R/(R+h))² with the round-earth centripetal term V²/(R+h)
     /// in the flight-path equation (Wang & Stengel).
     RoundEarth,
+    /// Inverse-square gravity of a given parameter: g = μ/r², r = R + h, with the
+    /// centripetal term (a vehicle model that fixes its own μ and R, e.g. Wang & Stengel's
+    /// μ = 1.39e16 ft³/s²).
+    InverseSquare {
+        /// Gravitational parameter μ (m³/s²).
+        mu: f64,
+        /// Planet radius R (m).
+        radius: f64,
+    },
 }
 
 /// Mean Earth radius for the round-earth option (m), Wang & Stengel's 20 903 500 ft.
@@ -105,6 +114,10 @@ pub fn equations_of_motion<T: Scalar>(
             let r = h + EARTH_RADIUS;
             let ratio = T::cst(EARTH_RADIUS) / r;
             (ratio * ratio * crate::atmosphere::G0, v * v / r)
+        }
+        Gravity::InverseSquare { mu, radius } => {
+            let r = h + radius;
+            (T::cst(mu) / (r * r), v * v / r)
         }
     };
     let gamma_dot = (f.lift + f.thrust * sa) / (v * mass) - (g - centripetal) * cg / v;

@@ -83,13 +83,46 @@ pub fn trim<M: Model>(
     frequencies: &[f64],
     s: &TrimSettings,
 ) -> Result<Trim> {
-    // The default guess, then a few others: a Newton iteration from a poor start can stall
-    // in a valley of the residual (Mach 7 at 25 km from α = 3°, δe = 0, for instance).
-    let first = trim_from(model, mach, altitude, frequencies, s, None);
+    check("Mach number", mach, Limit::Above(1.0))?;
+    let v = mach * us76(altitude)?.speed_of_sound;
+    multi_start(model.modes(), mach, altitude, |start| {
+        solve(model, mach, v, altitude, frequencies, s, start)
+    })
+}
+
+/// [`trim`] at a given true airspeed `speed` (m/s) instead of a Mach number — for models
+/// with their own atmosphere (the Wang–Stengel winged cone); the returned `mach` is
+/// `speed` over the US 1976 speed of sound, for information.
+///
+/// # Errors
+/// As [`trim`].
+pub fn trim_at_speed<M: Model>(
+    model: &M,
+    speed: f64,
+    altitude: f64,
+    frequencies: &[f64],
+    s: &TrimSettings,
+) -> Result<Trim> {
+    check("trim speed (m/s)", speed, Limit::Above(0.0))?;
+    let mach = speed / us76(altitude)?.speed_of_sound;
+    multi_start(model.modes(), mach, altitude, |start| {
+        solve(model, mach, speed, altitude, frequencies, s, start)
+    })
+}
+
+/// The default guess, then a few others: a Newton iteration from a poor start can stall
+/// in a valley of the residual (Mach 7 at 25 km from α = 3°, δe = 0, for instance). A
+/// binding limit is an answer, not a stall, and is returned at once.
+fn multi_start(
+    n: usize,
+    mach: f64,
+    altitude: f64,
+    attempt: impl Fn(Option<&Trim>) -> Result<Trim>,
+) -> Result<Trim> {
+    let first = attempt(None);
     if !matches!(&first, Err(Error::TrimNotFound { reason, .. }) if !reason.contains("limit")) {
         return first;
     }
-    let n = model.modes();
     for (a, e, f) in [(4.0f64, 12.0f64, 0.2), (6.0, 15.0, 0.3), (2.0, 5.0, 0.5)] {
         let guess = Trim {
             mach,
@@ -102,7 +135,7 @@ pub fn trim<M: Model>(
             residual: f64::INFINITY,
             iterations: 0,
         };
-        if let Ok(t) = trim_from(model, mach, altitude, frequencies, s, Some(&guess)) {
+        if let Ok(t) = attempt(Some(&guess)) {
             return Ok(t);
         }
     }
@@ -123,8 +156,20 @@ pub fn trim_from<M: Model>(
     start: Option<&Trim>,
 ) -> Result<Trim> {
     check("Mach number", mach, Limit::Above(1.0))?;
-    let air = us76(altitude)?;
-    let v = mach * air.speed_of_sound;
+    let v = mach * us76(altitude)?.speed_of_sound;
+    solve(model, mach, v, altitude, frequencies, s, start)
+}
+
+/// The Levenberg–Marquardt iteration at speed `v`.
+fn solve<M: Model>(
+    model: &M,
+    mach: f64,
+    v: f64,
+    altitude: f64,
+    frequencies: &[f64],
+    s: &TrimSettings,
+    start: Option<&Trim>,
+) -> Result<Trim> {
     let n = model.modes();
     let unknowns = 3 + n;
     let scales: Vec<f64> = [1.0 / G0, v / G0, s.length / G0]
