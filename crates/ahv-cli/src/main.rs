@@ -26,6 +26,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The paper's whole study for a vehicle: DIR/index.html (self-contained) and DIR/data/
+    Report(commands::report::ReportArgs),
     /// U.S. Standard Atmosphere 1976 (0–86 km): T, p, ρ, a, μ, ν
     Atmosphere(commands::atmosphere::AtmosphereArgs),
     /// Inviscid aerodynamic coefficients (CL, CD, Cm, CA, CN) at a condition or a sweep
@@ -56,6 +58,8 @@ enum Command {
     PoleZero(Box<commands::linearize::PoleZeroArgs>),
     /// Mode sensitivity: participation of each state in each pole (Tables 4–5)
     Sensitivity(Box<commands::linearize::SensitivityArgs>),
+    /// Surface-pressure laws against exact theory: wedges (oblique shock), cones (Taylor–Maccoll)
+    Validate(commands::validate::ValidateArgs),
     /// The vehicle description: print the default, check a file
     #[command(subcommand)]
     Vehicle(commands::vehicle::VehicleCommand),
@@ -82,6 +86,21 @@ pub fn bad_input(e: anyhow::Error) -> anyhow::Error {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`ahv … | head`) ends the program quietly, as for any Unix filter,
+    // instead of the panic `println!` raises on a failed write.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("failed printing to stdout") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
@@ -103,6 +122,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match &cli.command {
+        Command::Report(args) => commands::report::run(args),
         Command::Atmosphere(args) => commands::atmosphere::run(args),
         Command::Aero(args) => commands::aero::run(args),
         Command::Structure(args) => commands::structure::run(args),
@@ -118,6 +138,7 @@ fn main() -> ExitCode {
         Command::Linearize(args) => commands::linearize::run(args),
         Command::PoleZero(args) => commands::linearize::run_pole_zero(args),
         Command::Sensitivity(args) => commands::linearize::run_sensitivity(args),
+        Command::Validate(args) => commands::validate::run(args),
         Command::Vehicle(cmd) => commands::vehicle::run(cmd),
         Command::Geometry(cmd) => commands::geometry::run(cmd),
     };

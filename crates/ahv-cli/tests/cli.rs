@@ -37,7 +37,33 @@ fn help_lists_every_command_with_one_line() {
         .stdout
         .clone();
     let text = String::from_utf8(out).unwrap();
-    assert!(text.contains("atmosphere  U.S. Standard Atmosphere 1976"));
+    let line = |command: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with(&format!("{command} ")))
+            .unwrap_or_else(|| panic!("{command} missing from --help:\n{text}"))
+            .to_string()
+    };
+    assert!(line("atmosphere").contains("U.S. Standard Atmosphere 1976"));
+    for c in [
+        "report",
+        "aero",
+        "engine",
+        "structure",
+        "simulate",
+        "trim",
+        "trim-map",
+        "envelope",
+        "database",
+        "fit",
+        "linearize",
+        "pole-zero",
+        "sensitivity",
+        "validate",
+        "vehicle",
+        "geometry",
+    ] {
+        assert!(line(c).len() > c.len() + 10, "{c} has no description");
+    }
 }
 
 #[test]
@@ -857,4 +883,101 @@ fn linearize_exports_the_state_space_and_the_pole_structure() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn the_report_holds_every_figure_and_table_of_the_paper() {
+    let dir = scratch("report");
+    let out: Value = serde_json::from_str(&stdout(&[
+        "report",
+        "--quick",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap();
+    assert_eq!(out["failed_stages"], 0, "{out}");
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let dom = tl::parse(&html, tl::ParserOptions::default()).unwrap();
+    let figures = [
+        "three-view",
+        "fig3",
+        "fig4",
+        "fig6",
+        "fig7",
+        "fig10",
+        "fig11",
+        "fig12",
+        "fig13",
+        "fig14",
+        "fig15",
+        "fig16",
+    ];
+    for id in figures {
+        let node = dom
+            .get_element_by_id(id)
+            .unwrap_or_else(|| panic!("figure {id} missing"))
+            .get(dom.parser())
+            .unwrap();
+        let inner = node.inner_html(dom.parser());
+        assert!(inner.contains("<svg"), "figure {id} has no inline SVG");
+        assert!(inner.contains("<figcaption>"), "figure {id} has no caption");
+    }
+    let tables = [
+        "table1",
+        "mesh",
+        "fig3-data",
+        "fig9",
+        "table3",
+        "fit",
+        "poles",
+        "zeros",
+        "table4",
+        "table5",
+        "timing",
+    ];
+    for id in tables {
+        let node = dom
+            .get_element_by_id(id)
+            .unwrap_or_else(|| panic!("table {id} missing"))
+            .get(dom.parser())
+            .unwrap();
+        let inner = node.inner_html(dom.parser());
+        assert!(inner.matches("<tr>").count() >= 2, "table {id} is empty");
+    }
+    for id in ["formulas", "divergence"] {
+        assert!(dom.get_element_by_id(id).is_some(), "{id} missing");
+    }
+    // Self-contained: no external scripts, styles or images.
+    assert!(!html.contains("<script") && !html.contains("src=\"http"));
+    for file in [
+        "data/db.csv",
+        "data/db.arrow",
+        "data/fit.json",
+        "data/trim_map/trim_map.csv",
+        "data/fig15/pole_zero.csv",
+        "data/linearize.json",
+        "data/mesh_cp_heat.vtk",
+        "data/fig7_response.json",
+    ] {
+        assert!(dir.join(file).exists(), "{file} missing");
+    }
+    // A failed report leaves the earlier one untouched.
+    let bad = scratch("bad-report-vehicle.toml");
+    std::fs::write(&bad, "not a vehicle").unwrap();
+    ahv()
+        .args([
+            "report",
+            "--quick",
+            "--out",
+            dir.to_str().unwrap(),
+            "--vehicle",
+        ])
+        .arg(&bad)
+        .assert()
+        .code(2);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("index.html")).unwrap(),
+        html
+    );
 }

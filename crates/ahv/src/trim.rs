@@ -235,11 +235,19 @@ fn solve<M: Model>(
             )))
         })
     };
-    let mut norm = f64::INFINITY;
-    for iteration in 0..s.max_iterations {
-        // Residual and Jacobian, one dual pass per unknown.
+    // Residuals in f64 take the model's fast path (the vehicle's SIMD kernel); the exact
+    // Jacobian comes from dual numbers, one pass per unknown, and is carried between
+    // iterations by Broyden updates until a step fails.
+    let residual64 = |z: &[f64]| -> Result<Vec<f64>> {
+        let zd: Vec<Dual64> = z.iter().map(|&zk| Dual64::from(zk)).collect();
+        let x: Vec<f64> = state(&zd).into_iter().map(|d| d.re).collect();
+        let dx = model.derivatives_f64(&x, &[z[1], z[2]])?;
+        let mut r = vec![dx[index::V], dx[index::ALPHA], dx[index::Q]];
+        r.extend((0..n).map(|i| dx[index::RIGID + n + i]));
+        Ok(r.into_iter().zip(&scales).map(|(ri, k)| ri * k).collect())
+    };
+    let jacobian = |z: &[f64]| -> Result<DMatrix<f64>> {
         let mut jac = DMatrix::<f64>::zeros(unknowns, unknowns);
-        let mut r0 = DVector::<f64>::zeros(unknowns);
         for j in 0..unknowns {
             let zd: Vec<Dual64> = z
                 .iter()
@@ -252,13 +260,17 @@ fn solve<M: Model>(
                     }
                 })
                 .collect();
-            let r = residual(&zd)?;
-            for (i, ri) in r.iter().enumerate() {
+            for (i, ri) in residual(&zd)?.iter().enumerate() {
                 jac[(i, j)] = ri.eps;
-                r0[i] = ri.re;
             }
         }
-        norm = r0.amax();
+        Ok(jac)
+    };
+    let amax = |r: &[f64]| r.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let mut r = residual64(&z)?;
+    let mut norm = amax(&r);
+    let mut jac: Option<DMatrix<f64>> = None;
+    for iteration in 0..s.max_iterations {
         if norm <= s.tolerance {
             let zd: Vec<Dual64> = z.iter().map(|&zk| Dual64::from(zk)).collect();
             let x = state(&zd).into_iter().map(|d| d.re).collect();
@@ -274,9 +286,15 @@ fn solve<M: Model>(
                 iterations: iteration,
             });
         }
+        let fresh = jac.is_none();
+        let j = match jac.take() {
+            Some(j) => j,
+            None => jacobian(&z)?,
+        };
         // Levenberg–Marquardt step: (JᵀJ + λ diag JᵀJ) Δ = −Jᵀ r, λ adapted by the outcome.
-        let jtj = jac.transpose() * &jac;
-        let jtr = jac.transpose() * &r0;
+        let r0 = DVector::from_column_slice(&r);
+        let jtj = j.transpose() * &j;
+        let jtr = j.transpose() * &r0;
         let mut accepted = false;
         let mut last_error = None;
         for _ in 0..12 {
@@ -301,23 +319,37 @@ fn solve<M: Model>(
                     }
                 })
                 .collect();
-            let zd: Vec<Dual64> = trial.iter().map(|&t| Dual64::from(t)).collect();
-            let ok = match residual(&zd) {
-                Ok(r) => r.iter().map(|v| v.re.abs()).fold(0.0, f64::max) < norm,
-                Err(e) => {
-                    last_error = Some(e);
-                    false
+            match residual64(&trial) {
+                Ok(rt) if amax(&rt) < norm => {
+                    let new_norm = amax(&rt);
+                    // Keep J with Broyden's rank-one update, J += (Δr − JΔz)Δzᵀ/ΔzᵀΔz
+                    // (Dennis & Schnabel, §8.1); a step it fails to make recomputes it.
+                    let dz =
+                        DVector::from_iterator(unknowns, trial.iter().zip(&z).map(|(a, b)| a - b));
+                    let dr =
+                        DVector::from_iterator(unknowns, rt.iter().zip(&r).map(|(a, b)| a - b));
+                    let dz2 = dz.norm_squared();
+                    let mut updated = j.clone();
+                    if dz2 > 0.0 {
+                        updated += (&dr - &j * &dz) * dz.transpose() / dz2;
+                    }
+                    jac = Some(updated);
+                    z = trial;
+                    r = rt;
+                    norm = new_norm;
+                    lambda = (lambda / 10.0).max(1e-12);
+                    accepted = true;
+                    break;
                 }
-            };
-            if ok {
-                z = trial;
-                lambda = (lambda / 10.0).max(1e-12);
-                accepted = true;
-                break;
+                Ok(_) => {}
+                Err(e) => last_error = Some(e),
             }
             lambda *= 10.0;
         }
         if !accepted {
+            if !fresh {
+                continue; // a kept Jacobian went stale: recompute it before giving up
+            }
             if let Some(e) = pressed(&z, norm) {
                 return Err(e);
             }

@@ -69,60 +69,69 @@ struct Case {
 pub fn run(args: &ResponseArgs) -> anyhow::Result<()> {
     let d = vehicle::load(args.vehicle.as_deref())?;
     let air = us76(args.altitude)?;
-    let mut cases = Vec::new();
-    for &temperature in &args.temperature {
-        let v = Vehicle::new(
-            &d,
-            Options {
-                modes: args.modes,
-                structure_temperature: temperature,
-                viscous: false,
-                ..Options::default()
-            },
-        )?;
-        for &mach in &args.mach {
-            let mut x0 = vec![0.0; v.states()];
-            x0[0] = mach * air.speed_of_sound;
-            x0[1] = args.alpha.to_radians();
-            x0[3] = x0[1];
-            x0[4] = args.altitude;
-            x0[5] = args.eta0;
-            let tr = simulate(
-                &FrozenRigid(&v),
-                &x0,
-                |_| [0.0, args.fer],
-                args.duration,
-                0.005,
-                Method::Rk4 { step: 0.005 },
-            )?;
-            let ct = tr
-                .states
-                .iter()
-                .map(|x| {
-                    let e = v.engine.evaluate(
-                        mach,
-                        air.pressure,
-                        air.temperature,
-                        x[1],
-                        args.fer,
-                        v.beam.section_rotation(0.0, &x[5..5 + args.modes]),
-                    )?;
-                    Ok(e.ct)
+    // Every (temperature, Mach) case is independent: run them in parallel, in input order.
+    let pairs: Vec<(f64, f64)> = args
+        .temperature
+        .iter()
+        .flat_map(|&t| args.mach.iter().map(move |&m| (t, m)))
+        .collect();
+    let cases: Vec<Case> = {
+        use rayon::prelude::*;
+        pairs
+            .par_iter()
+            .map(|&(temperature, mach)| -> anyhow::Result<Case> {
+                let v = Vehicle::new(
+                    &d,
+                    Options {
+                        modes: args.modes,
+                        structure_temperature: temperature,
+                        viscous: false,
+                        ..Options::default()
+                    },
+                )?;
+                let mut x0 = vec![0.0; v.states()];
+                x0[0] = mach * air.speed_of_sound;
+                x0[1] = args.alpha.to_radians();
+                x0[3] = x0[1];
+                x0[4] = args.altitude;
+                x0[5] = args.eta0;
+                let tr = simulate(
+                    &FrozenRigid(&v),
+                    &x0,
+                    |_| [0.0, args.fer],
+                    args.duration,
+                    0.005,
+                    Method::Rk4 { step: 0.005 },
+                )?;
+                let ct = tr
+                    .states
+                    .iter()
+                    .map(|x| {
+                        let e = v.engine.evaluate(
+                            mach,
+                            air.pressure,
+                            air.temperature,
+                            x[1],
+                            args.fer,
+                            v.beam.section_rotation(0.0, &x[5..5 + args.modes]),
+                        )?;
+                        Ok(e.ct)
+                    })
+                    .collect::<Result<Vec<f64>, ahv::Error>>()?;
+                let undisturbed = v
+                    .engine
+                    .evaluate(mach, air.pressure, air.temperature, x0[1], args.fer, 0.0)?
+                    .ct;
+                Ok(Case {
+                    mach,
+                    temperature_k: temperature,
+                    time_s: tr.time,
+                    ct,
+                    undisturbed,
                 })
-                .collect::<Result<Vec<f64>, ahv::Error>>()?;
-            let undisturbed = v
-                .engine
-                .evaluate(mach, air.pressure, air.temperature, x0[1], args.fer, 0.0)?
-                .ct;
-            cases.push(Case {
-                mach,
-                temperature_k: temperature,
-                time_s: tr.time,
-                ct,
-                undisturbed,
-            });
-        }
-    }
+            })
+            .collect::<anyhow::Result<_>>()?
+    };
     if let Some(path) = &args.plot {
         use ahv_report::chart::{LineChart, Series};
         let chart = LineChart {

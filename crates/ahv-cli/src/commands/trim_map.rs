@@ -168,9 +168,13 @@ pub fn run_map(args: &MapArgs) -> anyhow::Result<()> {
         };
         write_atomic(&args.out.join(file), chart.to_svg().as_bytes())?;
     }
+    write_atomic(
+        &args.out.join("fig10_envelope.svg"),
+        envelope_svg(args, &cells).as_bytes(),
+    )?;
     let ok = cells.iter().filter(|c| c.trimmed).count();
     println!(
-        "{} of {} conditions trim; trim_map.csv and 4 figures in {}",
+        "{} of {} conditions trim; trim_map.csv and 5 figures (Figs. 10–14) in {}",
         ok,
         cells.len(),
         args.out.display()
@@ -178,13 +182,9 @@ pub fn run_map(args: &MapArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs `ahv envelope`: the (Mach, altitude) cells where the engine runs within its limits
-/// and the vehicle trims (the paper's Fig. 10), as CSV and a chart of its altitude bounds.
-pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
+/// The envelope chart (Fig. 10): the lowest and highest trimmed altitude at each Mach.
+fn envelope_svg(args: &MapArgs, cells: &[Cell]) -> String {
     use ahv_report::chart::{LineChart, Series};
-    std::fs::create_dir_all(&args.out)?;
-    let cells = cells(args)?;
-    write_csv(&args.out, &cells)?;
     let mut lower = Vec::new();
     let mut upper = Vec::new();
     for m in args.mach.values() {
@@ -201,7 +201,7 @@ pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
             upper.push((m, hi));
         }
     }
-    let chart = LineChart {
+    LineChart {
         title: "Scramjet-powered envelope: trimmed cruise within the engine's limits".into(),
         x_label: "Mach number".into(),
         y_label: "altitude (km)".into(),
@@ -217,10 +217,19 @@ pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
                 points: lower,
             },
         ],
-    };
+    }
+    .to_svg()
+}
+
+/// Runs `ahv envelope`: the (Mach, altitude) cells where the engine runs within its limits
+/// and the vehicle trims (the paper's Fig. 10), as CSV and a chart of its altitude bounds.
+pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
+    std::fs::create_dir_all(&args.out)?;
+    let cells = cells(args)?;
+    write_csv(&args.out, &cells)?;
     write_atomic(
         &args.out.join("fig10_envelope.svg"),
-        chart.to_svg().as_bytes(),
+        envelope_svg(args, &cells).as_bytes(),
     )?;
     let ok = cells.iter().filter(|c| c.trimmed).count();
     println!(
