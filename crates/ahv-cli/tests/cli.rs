@@ -981,3 +981,26 @@ fn the_report_holds_every_figure_and_table_of_the_paper() {
         html
     );
 }
+
+#[test]
+fn trim_maps_are_bit_identical_for_one_and_two_threads() {
+    let run = |threads: &str| {
+        let dir = scratch(&format!("tm-threads-{threads}"));
+        ahv()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "trim-map",
+                "--mach",
+                "7:9:1",
+                "--altitude",
+                "24000:26000:2000",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .assert()
+            .success();
+        ["trim_map.csv", "fig10_envelope.svg", "fig11_alpha.svg"]
+            .map(|f| std::fs::read(dir.join(f)).unwrap())
+    };
+    assert_eq!(run("1"), run("2"));
+}
