@@ -2,7 +2,8 @@
 //! the documented envelope — every output finite, or a typed error that names a quantity.
 //!
 //! The short run (CI) draws 24 vehicles × 40 states; `AHV_LONG_PROPTEST=1` draws 200
-//! vehicles × 5 000 states (10⁶ evaluations; run it with `cargo test --release`).
+//! vehicles × 6 000 states (a tenth of that for the viscous eighth: 1.07 × 10⁶ evaluations;
+//! run it with `cargo test --release`).
 
 use ahv::Error;
 use ahv::description::Description;
@@ -105,7 +106,7 @@ fn acceptable(r: &ahv::Result<Vec<f64>>) -> Result<(), String> {
 
 #[test]
 fn random_vehicles_and_states_give_finite_derivatives_or_typed_errors() {
-    let (cases, states) = if long() { (200, 5_000) } else { (24, 40) };
+    let (cases, states) = if long() { (200, 6_000) } else { (24, 40) };
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,
