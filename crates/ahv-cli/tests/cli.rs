@@ -1004,3 +1004,43 @@ fn trim_maps_are_bit_identical_for_one_and_two_threads() {
     };
     assert_eq!(run("1"), run("2"));
 }
+
+#[test]
+fn every_help_states_the_units_of_angles_altitudes_temperatures_and_times() {
+    let top = stdout(&["--help"]);
+    let commands: Vec<String> = top
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .filter(|c| c != "help" && c != "vehicle" && c != "geometry")
+        .collect();
+    assert!(commands.len() > 15, "{commands:?}");
+    let units: &[(&str, &[&str])] = &[
+        ("--alpha", &["deg"]),
+        ("--elevator", &["deg"]),
+        ("--altitude", &["metres"]),
+        ("--temperature", &[" K", "K,", "K)"]),
+        ("--structure-temperature", &[" K"]),
+        ("--duration", &["s", "seconds"]),
+        ("--dt", &["s", "seconds"]),
+    ];
+    for c in &commands {
+        let help = stdout(&[c, "--help"]);
+        let lines: Vec<&str> = help.lines().collect();
+        for (i, l) in lines.iter().enumerate() {
+            let t = l.trim_start();
+            for (flag, words) in units {
+                if t.starts_with(&format!("{flag} ")) || t == *flag {
+                    // The description is on the same line (short help) or the next.
+                    let text = format!("{} {}", l, lines.get(i + 1).unwrap_or(&""));
+                    assert!(
+                        words.iter().any(|w| text.contains(w)),
+                        "ahv {c} {flag}: no unit in {text:?}"
+                    );
+                }
+            }
+        }
+    }
+}

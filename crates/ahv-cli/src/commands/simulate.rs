@@ -33,7 +33,7 @@ pub struct SimulateArgs {
     /// Initial geometric altitude in metres (0–86000)
     #[arg(long, value_name = "M", default_value = "25000", value_parser = finite, allow_negative_numbers = true)]
     altitude: f64,
-    /// Initial angle of attack in degrees (level flight: θ = α); trim lands with its issue
+    /// Initial angle of attack in degrees (level flight: θ = α); --from-trim replaces it
     #[arg(long, value_name = "DEG", default_value = "4", value_parser = finite, allow_negative_numbers = true)]
     alpha: f64,
     /// Start from the trimmed level cruise at this Mach and altitude (α, δe, δT, η); the
