@@ -1026,6 +1026,7 @@ fn every_help_states_the_units_of_angles_altitudes_temperatures_and_times() {
         ("--duration", &["s", "seconds"]),
         ("--dt", &["s", "seconds"]),
     ];
+    let mut checked = 0;
     for c in &commands {
         let help = stdout(&[c, "--help"]);
         let lines: Vec<&str> = help.lines().collect();
@@ -1039,8 +1040,13 @@ fn every_help_states_the_units_of_angles_altitudes_temperatures_and_times() {
                         words.iter().any(|w| text.contains(w)),
                         "ahv {c} {flag}: no unit in {text:?}"
                     );
+                    checked += 1;
                 }
             }
         }
     }
+    assert!(
+        checked > 25,
+        "only {checked} flags found: the help format changed?"
+    );
 }

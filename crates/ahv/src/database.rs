@@ -274,6 +274,7 @@ pub struct Evaluator<'a> {
     engine: Engine,
     altitude: f64,
     speed_of_sound: f64,
+    density: f64,
 }
 
 impl<'a> Evaluator<'a> {
@@ -293,6 +294,7 @@ impl<'a> Evaluator<'a> {
             engine: vehicle.engine.without_operating_limits(),
             altitude,
             speed_of_sound: air.speed_of_sound,
+            density: air.density,
         })
     }
 
@@ -311,7 +313,7 @@ impl<'a> Evaluator<'a> {
     fn airframe(&self, p: &Point) -> Result<Airframe> {
         let a = self
             .vehicle
-            .airframe_coefficients_f64(&self.state(p), p.elevator)?;
+            .airframe_coefficients(&self.state(p), p.elevator)?;
         Ok(Airframe {
             cl: a.cl,
             cd: a.cd,
@@ -329,7 +331,7 @@ impl<'a> Evaluator<'a> {
         let x = self.state(p);
         let (ct, cm_engine, status) = match self.vehicle.engine_at(&self.engine, &x, p.fer) {
             Ok(e) => {
-                let q = 0.5 * us76(self.altitude)?.density * x[index::V] * x[index::V];
+                let q = 0.5 * self.density * x[index::V] * x[index::V];
                 let status = if !self.vehicle.engine.within_operating_limits(q, e.mass_flow) {
                     RowStatus::OutsideEnvelope
                 } else if e.status == EngineStatus::ShockIngestion {

@@ -8,7 +8,9 @@
 //! `max_degree` and, per variable, degree below the number of grid levels (a cubic in Ma
 //! already interpolates Table 3's four Mach numbers).
 //!
-//! Term selection is forward stepwise (orthogonal matching pursuit): starting from the
+//! Term selection is forward stepwise (orthogonal matching pursuit; Pati, Rezaiifar &
+//! Krishnaprasad 1993; Hastie, Tibshirani & Friedman, *Elements of Statistical Learning*,
+//! 2nd ed., §3.3.2): starting from the
 //! constant, add the candidate that most reduces the residual sum of squares once
 //! orthogonalised against the terms chosen, up to `max_terms`. The number of terms is then
 //! chosen by K-fold cross-validation along that path (each fold's least squares by modified
@@ -354,9 +356,8 @@ fn least_squares(columns: &[Vec<f64>], y: &[f64], order: &[usize]) -> Vec<f64> {
     let mut coef = vec![0.0; k];
     for (i, &c) in kept.iter().enumerate().rev() {
         let mut s = qty[i];
-        for (i2, &c2) in kept.iter().enumerate().skip(i + 1) {
+        for &c2 in &kept[i + 1..] {
             s -= r[i][c2] * coef[c2];
-            let _ = i2;
         }
         coef[c] = s / r[i][c];
     }
@@ -536,6 +537,56 @@ impl FittedModel {
         ])
     }
 
+    /// Checks a model read from a file: finite coefficients and bounds, non-zero scales,
+    /// powers within what [`Powers`] tabulates, positive mass, inertia and reference.
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] naming the first offending value.
+    pub fn validate(&self) -> Result<()> {
+        for j in 0..6 {
+            check(
+                "fit normalisation offset",
+                self.normalisation.offset[j],
+                Limit::Finite,
+            )?;
+            check(
+                "fit normalisation scale magnitude",
+                self.normalisation.scale[j].abs(),
+                Limit::Above(0.0),
+            )?;
+            check("fit box lower bound", self.bounds[j].0, Limit::Finite)?;
+            check(
+                "fit box upper bound",
+                self.bounds[j].1,
+                Limit::AtLeast(self.bounds[j].0),
+            )?;
+        }
+        for p in [&self.cl, &self.cd, &self.cm, &self.ct, &self.cn] {
+            for t in &p.terms {
+                check("fit term coefficient", t.coefficient, Limit::Finite)?;
+                for &k in &t.powers {
+                    check(
+                        "fit term power",
+                        f64::from(k),
+                        Limit::Within(0.0, MAX_POWER as f64),
+                    )?;
+                }
+            }
+        }
+        let v = &self.vehicle;
+        for (name, value) in [
+            ("fitted-model mass (kg)", v.mass_kg),
+            ("fitted-model pitch inertia (kg m²)", v.pitch_inertia_kg_m2),
+            ("fitted-model reference area (m²)", v.reference_area_m2),
+            ("fitted-model reference chord (m)", v.reference_chord_m),
+            ("fitted-model first-mode frequency (rad/s)", v.omega_rad_s),
+            ("fitted-model modal mass (kg)", v.modal_mass_kg),
+        ] {
+            check(name, value, Limit::Above(0.0))?;
+        }
+        check("fitted-model damping", v.damping, Limit::AtLeast(0.0))
+    }
+
     /// `base` narrowed to the model's box in α, δe and δT.
     pub fn trim_settings(&self, base: crate::trim::TrimSettings) -> crate::trim::TrimSettings {
         let clip = |(lo, hi): (f64, f64), (blo, bhi): (f64, f64)| (lo.max(blo), hi.min(bhi));
@@ -547,11 +598,16 @@ impl FittedModel {
         }
     }
 
-    /// Forces at state `x` and controls `u` (eq. 38).
+    /// The five coefficients at state `x` (one mode) and controls `u`, with the air at the
+    /// state's altitude.
     ///
     /// # Errors
     /// Altitude outside the atmosphere; inputs outside the fit's box.
-    pub fn forces<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Forces<T>> {
+    pub fn state_coefficients<T: Scalar>(
+        &self,
+        x: &[T],
+        u: &[T; 2],
+    ) -> Result<([T; 5], crate::atmosphere::AtmosphereState<T>)> {
         use index::*;
         check(
             "fitted-model state length",
@@ -560,8 +616,17 @@ impl FittedModel {
         )?;
         let air = us76(x[H])?;
         let mach = x[V] / air.speed_of_sound;
-        let [cl, cd, cm, ct, cn] =
-            self.coefficients(&[x[ALPHA], mach, u[0], u[1], x[RIGID], x[RIGID + 1]])?;
+        let c = self.coefficients(&[x[ALPHA], mach, u[0], u[1], x[RIGID], x[RIGID + 1]])?;
+        Ok((c, air))
+    }
+
+    /// Forces at state `x` and controls `u` (eq. 38).
+    ///
+    /// # Errors
+    /// As [`FittedModel::state_coefficients`].
+    pub fn forces<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Forces<T>> {
+        use index::V;
+        let ([cl, cd, cm, ct, cn], air) = self.state_coefficients(x, u)?;
         let qs = air.density * x[V] * x[V] * (0.5 * self.vehicle.reference_area_m2);
         Ok(Forces {
             thrust: ct * qs,
@@ -895,6 +960,14 @@ mod tests {
             m.coefficients(&[0.5, 8.0, 0.0, 0.6, 0.0, 0.0]).is_err(),
             "α outside the box"
         );
+        assert!(m.validate().is_ok());
+        // A file with a power the tables do not hold, or a zero scale, is refused.
+        let mut bad = m.clone();
+        bad.cl.terms[0].powers[0] = 9;
+        assert!(bad.validate().is_err());
+        let mut bad = m;
+        bad.normalisation.scale[1] = 0.0;
+        assert!(bad.validate().is_err());
     }
 }
 

@@ -13,9 +13,10 @@
 //!
 //! Transmission zeros of a single-input single-output channel `(b, c)` are the finite
 //! generalised eigenvalues of the Rosenbrock pencil `[A b; c 0] − λ [I 0; 0 0]`
-//! (Emami-Naeini & Van Dooren, Automatica 18, 1982). With a shift σ that is not a zero,
-//! they are `λ = σ + 1/μ` for the non-zero eigenvalues μ of `(P − σN)⁻¹N`; the eigenvalues
-//! μ ≈ 0 are the zeros at infinity.
+//! (Emami-Naeini & Van Dooren, Automatica 18, 1982), equivalently the eigenvalues of the
+//! zero dynamics (Isidori, *Nonlinear Control Systems*, 3rd ed., §4.3): with relative
+//! degree r, the closed loop `A − b c Aʳ/(c Aʳ⁻¹ b)` restricted to `ker[c; …; c Aʳ⁻¹]`.
+//! [`siso_zeros`] computes the latter, which needs only a standard eigenvalue problem.
 
 use nalgebra::{Complex, DMatrix, DVector};
 use num_dual::Dual64;

@@ -219,7 +219,8 @@ impl Engine {
         let v0 = mach * a0;
         let rho0 = p0 / (t0 * R_AIR);
         // 0 → 1: forebody shock (eq. 36), or a Prandtl–Meyer expansion at the nose when
-        // the ramp turns away from the flow (α + Δδ + τ1 < 0).
+        // the ramp turns away from the flow (α + Δδ + τ1 < 0; Anderson,
+        // *Modern Compressible Flow*, 3rd ed., §4.14, in `Gas::expansion`).
         let delta = alpha + delta_turn + self.ramp;
         // The cowl lip in freestream-aligned axes (ξ along the flow, ζ up).
         let (sa, ca) = alpha.sin_cos();

@@ -117,43 +117,13 @@ impl Vehicle {
         self.forces_with(x, u, false)
     }
 
-    /// The coefficients of eq. 38 at state `x` and controls `u`: `C_L, C_D, C_M` (airframe
-    /// plus engine moment), `C_T` and each mode's `C_N`.
-    ///
-    /// # Errors
-    /// As [`Vehicle::forces`].
-    pub fn coefficients<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<VehicleCoefficients<T>> {
-        let a = self.airframe(x, u, false)?;
-        let e = self.engine(&self.engine, x, u[1])?;
-        Ok(VehicleCoefficients {
-            cl: a.cl,
-            cd: a.cd,
-            cm: a.cm + e.cm,
-            ct: e.ct,
-            cn: a.cn,
-            cd_viscous: a.cd_viscous,
-            engine: e,
-        })
-    }
-
-    /// The airframe's share of eq. 38 (no engine) at state `x` and elevator `elevator`.
+    /// The airframe's share of eq. 38 (no engine) at state `x` and elevator `elevator`, in
+    /// `f64`: through the batch panel kernel when the vehicle is inviscid (the same values
+    /// as the generic path to 1e-12). The coefficient database uses it.
     ///
     /// # Errors
     /// Atmosphere and aerodynamic validity errors.
-    pub fn airframe_coefficients<T: Scalar>(
-        &self,
-        x: &[T],
-        elevator: T,
-    ) -> Result<AirframeCoefficients<T>> {
-        self.airframe(x, &[elevator, T::cst(0.0)], false)
-    }
-
-    /// [`Vehicle::airframe_coefficients`] in `f64`, through the batch panel kernel when the
-    /// vehicle is inviscid (the same values to 1e-12).
-    ///
-    /// # Errors
-    /// As [`Vehicle::airframe_coefficients`].
-    pub fn airframe_coefficients_f64(
+    pub fn airframe_coefficients(
         &self,
         x: &[f64],
         elevator: f64,
@@ -173,10 +143,6 @@ impl Vehicle {
         x: &[T],
         fer: T,
     ) -> Result<EngineResult<T>> {
-        self.engine(engine, x, fer)
-    }
-
-    fn engine<T: Scalar>(&self, engine: &Engine, x: &[T], fer: T) -> Result<EngineResult<T>> {
         use index::*;
         let n = self.options.modes;
         let air = us76(x[H])?;
@@ -188,7 +154,7 @@ impl Vehicle {
     /// `fast`: in `f64` without skin friction, the panel sums come from the batch kernel.
     fn forces_with<T: Scalar>(&self, x: &[T], u: &[T; 2], fast: bool) -> Result<Forces<T>> {
         let a = self.airframe(x, u, fast)?;
-        let e = self.engine(&self.engine, x, u[1])?;
+        let e = self.engine_at(&self.engine, x, u[1])?;
         let qs = a.dynamic_pressure * self.description.reference.area;
         Ok(Forces {
             thrust: e.ct * qs,
@@ -292,25 +258,6 @@ pub struct AirframeCoefficients<T> {
     pub cd_viscous: T,
     /// Freestream dynamic pressure q∞ (Pa).
     pub dynamic_pressure: T,
-}
-
-/// The coefficients of eq. 38 at one state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VehicleCoefficients<T> {
-    /// Lift coefficient.
-    pub cl: T,
-    /// Drag coefficient.
-    pub cd: T,
-    /// Pitching-moment coefficient about the c.g. (airframe and engine), nose-up.
-    pub cm: T,
-    /// Thrust coefficient `T/(q∞S)`.
-    pub ct: T,
-    /// Generalised-force coefficient of each mode.
-    pub cn: Vec<T>,
-    /// The skin-friction part of `cd`.
-    pub cd_viscous: T,
-    /// The engine evaluation behind `ct`.
-    pub engine: EngineResult<T>,
 }
 
 impl Model for Vehicle {

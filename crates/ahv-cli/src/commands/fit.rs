@@ -365,5 +365,8 @@ pub fn load_model(
     let f: FitFile = serde_json::from_str(&text)
         .with_context(|| format!("model file '{spec}' is not an `ahv fit` output"))
         .map_err(crate::bad_input)?;
+    f.model
+        .validate()
+        .with_context(|| format!("model file '{spec}'"))?;
     Ok(f.model)
 }

@@ -3,7 +3,7 @@
 
 use ahv::description::Description;
 use ahv::fit::FittedModel;
-use ahv::model::{Model, index};
+use ahv::model::Model;
 use ahv::trim::TrimSettings;
 use ahv::vehicle::{Options, Vehicle};
 use ahv::{Result, Scalar};
@@ -89,26 +89,12 @@ impl Flight {
         }
     }
 
-    /// The fitted model's five coefficients at state `x` and controls `u`.
-    fn fitted(f: &FittedModel, x: &[f64], u: &[f64; 2]) -> Result<[f64; 5]> {
-        let air = ahv::atmosphere::us76(x[index::H])?;
-        let n = index::RIGID;
-        f.coefficients(&[
-            x[index::ALPHA],
-            x[index::V] / air.speed_of_sound,
-            u[0],
-            u[1],
-            x[n],
-            x[n + 1],
-        ])
-    }
-
     /// Thrust coefficient at state `x` and controls `u` (the engine alone on the full
     /// physics).
     pub fn ct(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
         match self {
             Flight::Full(v) => Ok(v.engine_at(&v.engine, x, u[1])?.ct),
-            Flight::Fit(f) => Ok(Self::fitted(f, x, u)?[3]),
+            Flight::Fit(f) => Ok(f.state_coefficients(x, u)?.0[3]),
         }
     }
 
@@ -120,7 +106,7 @@ impl Flight {
                 Ok(f.lift / f.drag)
             }
             Flight::Fit(f) => {
-                let c = Self::fitted(f, x, u)?;
+                let (c, _) = f.state_coefficients(x, u)?;
                 Ok(c[0] / c[1])
             }
         }
