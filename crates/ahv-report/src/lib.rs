@@ -2,4 +2,5 @@
 //! returning a self-contained SVG document as text.
 
 pub mod chart;
+pub mod figures;
 pub mod three_view;

@@ -152,6 +152,14 @@ pub enum Error {
         /// Which result.
         quantity: &'static str,
     },
+    /// A file (database, fit, grid, mesh) cannot be read or does not hold what it should.
+    #[error("{path}: {message}")]
+    File {
+        /// The file, as given.
+        path: String,
+        /// What went wrong: unreadable, malformed, or not what it claims to be.
+        message: String,
+    },
     /// An iterative solver did not converge (a defect: report it).
     #[error("{solver} did not converge in {iterations} iterations")]
     NoConvergence {

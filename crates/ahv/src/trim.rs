@@ -46,22 +46,26 @@ impl TrimSettings {
     }
 }
 
-/// A trimmed level-flight condition.
-#[derive(Debug, Clone, PartialEq)]
+/// A trimmed level-flight condition. Serialises with units in the names, angles in degrees.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Trim {
     /// Mach number.
     pub mach: f64,
     /// Altitude (m).
+    #[serde(rename = "altitude_m")]
     pub altitude: f64,
     /// Angle of attack (rad).
+    #[serde(rename = "alpha_deg", serialize_with = "crate::study::deg")]
     pub alpha: f64,
     /// Elevator deflection (rad).
+    #[serde(rename = "elevator_deg", serialize_with = "crate::study::deg")]
     pub elevator: f64,
     /// Fuel equivalence ratio.
     pub fer: f64,
     /// Static modal displacements.
     pub eta: Vec<f64>,
     /// The full trimmed state.
+    #[serde(skip)]
     pub state: Vec<f64>,
     /// Scaled residual norm (∞-norm).
     pub residual: f64,

@@ -2,16 +2,14 @@
 
 use std::path::PathBuf;
 
-use ahv::atmosphere::us76;
-use ahv::dynamics::{Method, simulate};
-use ahv::model::{FrozenRigid, Gravity, Model};
+use ahv::model::Gravity;
+use ahv::study::simulate::SimulationRequest;
 use ahv::vehicle::Options;
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::aero::OnOff;
-use crate::commands::flight::{Flight, ModelArgs};
+use crate::commands::flight::ModelArgs;
 use crate::commands::vehicle;
 use crate::output::write_atomic;
 
@@ -111,24 +109,6 @@ fn doublet(s: &str) -> Result<(f64, f64), String> {
     Ok((a, w))
 }
 
-/// One output row; JSON field names are part of the stable interface.
-#[derive(Debug, Serialize)]
-struct Row {
-    time_s: f64,
-    #[serde(rename = "V_m_s")]
-    v_m_s: f64,
-    alpha_deg: f64,
-    #[serde(rename = "Q_deg_s")]
-    q_deg_s: f64,
-    theta_deg: f64,
-    altitude_m: f64,
-    eta: Vec<f64>,
-    eta_dot: Vec<f64>,
-    elevator_deg: f64,
-    #[serde(rename = "CT")]
-    ct: f64,
-}
-
 /// Runs `ahv simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let d = vehicle::load(args.vehicle.as_deref())?;
@@ -143,155 +123,32 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             Gravity::FlatEarth
         },
     };
-    let v = Flight::new(&args.model, &d, options)?;
-    let air = us76(args.altitude)?;
-    let a = args.alpha.to_radians();
-    let mut x0 = vec![0.0; v.states()];
-    x0[0] = args.mach * air.speed_of_sound;
-    x0[1] = a;
-    x0[3] = a;
-    x0[4] = args.altitude;
-    x0[5] = args.eta0;
-    let (mut de0, mut fer) = (args.elevator.to_radians(), args.fer);
-    if args.from_trim {
-        let settings = v.trim_settings(&d);
-        let t = ahv::trim::trim(&v, args.mach, args.altitude, &v.omega(), &settings)?;
-        x0.clone_from(&t.state);
-        x0[5] += args.eta0;
-        de0 = t.elevator;
-        fer = t.fer;
+    let sim = SimulationRequest {
+        mach: args.mach,
+        altitude: args.altitude,
+        alpha: args.alpha.to_radians(),
+        from_trim: args.from_trim,
+        elevator: args.elevator.to_radians(),
+        fer: args.fer,
+        duration: args.duration,
+        dt: args.dt,
+        adaptive: args.integrator == Integrator::Dopri5,
+        doublet: args.elevator_doublet.map(|(a, w)| (a.to_radians(), w)),
+        eta0: args.eta0,
+        structure_only: args.structure_only,
+        physics: args.model.physics(&d, options)?,
     }
-    let doublet = args.elevator_doublet;
-    let elevator = move |t: f64| match doublet {
-        Some((amp, w)) if (1.0..1.0 + w).contains(&t) => de0 + amp.to_radians(),
-        Some((amp, w)) if (1.0 + w..1.0 + 2.0 * w).contains(&t) => de0 - amp.to_radians(),
-        _ => de0,
-    };
-    let method = match args.integrator {
-        Integrator::Rk4 => Method::Rk4 { step: args.dt },
-        Integrator::Dopri5 => Method::DormandPrince {
-            rtol: 1e-8,
-            atol: 1e-8,
-        },
-    };
-    let controls = |t: f64| [elevator(t), fer];
-    let traj = if args.structure_only {
-        simulate(
-            &FrozenRigid(&v),
-            &x0,
-            controls,
-            args.duration,
-            args.dt,
-            method,
-        )?
-    } else {
-        simulate(&v, &x0, controls, args.duration, args.dt, method)?
-    };
-    let n = args.modes;
-    let rows = traj
-        .time
-        .iter()
-        .zip(&traj.states)
-        .map(|(&t, x)| {
-            let ct = v.ct(x, &[elevator(t), fer])?;
-            Ok(Row {
-                time_s: t,
-                v_m_s: x[0],
-                alpha_deg: x[1].to_degrees(),
-                q_deg_s: x[2].to_degrees(),
-                theta_deg: x[3].to_degrees(),
-                altitude_m: x[4],
-                eta: x[5..5 + n].to_vec(),
-                eta_dot: x[5 + n..5 + 2 * n].to_vec(),
-                elevator_deg: elevator(t).to_degrees(),
-                ct,
-            })
-        })
-        .collect::<Result<Vec<Row>, ahv::Error>>()?;
+    .run(&d)?;
     if let Some(path) = &args.out {
-        let mut text =
-            String::from("time_s,V_m_s,alpha_deg,Q_deg_s,theta_deg,altitude_m,elevator_deg,CT");
-        for i in 1..=n {
-            text += &format!(",eta{i}");
-        }
-        for i in 1..=n {
-            text += &format!(",eta_dot{i}");
-        }
-        text.push('\n');
-        for r in &rows {
-            let mut line = [
-                r.time_s,
-                r.v_m_s,
-                r.alpha_deg,
-                r.q_deg_s,
-                r.theta_deg,
-                r.altitude_m,
-                r.elevator_deg,
-                r.ct,
-            ]
-            .map(|v| v.to_string())
-            .join(",");
-            for v in r.eta.iter().chain(&r.eta_dot) {
-                line += &format!(",{v}");
-            }
-            text += &line;
-            text.push('\n');
-        }
-        write_atomic(path, text.as_bytes())?;
+        write_atomic(path, sim.to_csv().as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        use ahv_report::chart::{LineChart, Series};
-        let norm = |f: fn(&Row) -> f64| -> Vec<(f64, f64)> {
-            let first = f(&rows[0]);
-            let scale = rows
-                .iter()
-                .map(|r| (f(r) - first).abs())
-                .fold(0.0, f64::max)
-                .max(1e-12);
-            rows.iter()
-                .map(|r| (r.time_s, (f(r) - first) / scale))
-                .collect()
-        };
-        let chart = LineChart {
-            title: format!(
-                "Response from Mach {} at {:.0} km (change, scaled to ±1)",
-                args.mach,
-                args.altitude / 1000.0
-            ),
-            x_label: "time (s)".into(),
-            y_label: "normalised change".into(),
-            series: vec![
-                Series {
-                    marker: None,
-                    name: "V".into(),
-                    points: norm(|r| r.v_m_s),
-                },
-                Series {
-                    marker: None,
-                    name: "α".into(),
-                    points: norm(|r| r.alpha_deg),
-                },
-                Series {
-                    marker: None,
-                    name: "h".into(),
-                    points: norm(|r| r.altitude_m),
-                },
-                Series {
-                    marker: None,
-                    name: "η₁".into(),
-                    points: norm(|r| r.eta[0]),
-                },
-                Series {
-                    marker: None,
-                    name: "C_T".into(),
-                    points: norm(|r| r.ct),
-                },
-            ],
-        };
-        write_atomic(path, chart.to_svg().as_bytes())?;
+        let svg = ahv_report::figures::response(&sim, args.mach, args.altitude);
+        write_atomic(path, svg.as_bytes())?;
     }
+    let rows = &sim.samples;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        println!("{}", serde_json::to_string_pretty(rows)?);
     } else if args.out.is_none() {
         println!(
             "{:>7} {:>10} {:>9} {:>9} {:>11} {:>10} {:>9}",
@@ -301,7 +158,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         for r in rows.iter().step_by(every) {
             println!(
                 "{:>7.3} {:>10.3} {:>9.4} {:>9.4} {:>11.2} {:>10.5} {:>9.5}",
-                r.time_s, r.v_m_s, r.alpha_deg, r.q_deg_s, r.altitude_m, r.eta[0], r.ct
+                r.time_s,
+                r.speed,
+                r.alpha.to_degrees(),
+                r.q.to_degrees(),
+                r.altitude_m,
+                r.eta[0],
+                r.ct
             );
         }
     }

@@ -2,14 +2,13 @@
 
 use std::path::PathBuf;
 
-use ahv::trim::trim;
+use ahv::study::trim::TrimRequest;
 use ahv::vehicle::Options;
 use clap::Args;
-use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::aero::OnOff;
-use crate::commands::flight::{Flight, ModelArgs};
+use crate::commands::flight::ModelArgs;
 use crate::commands::vehicle;
 
 /// Flags of `ahv trim`.
@@ -40,21 +39,6 @@ pub struct TrimArgs {
     json: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct Output {
-    mach: f64,
-    altitude_m: f64,
-    alpha_deg: f64,
-    elevator_deg: f64,
-    fer: f64,
-    eta: Vec<f64>,
-    lift_to_drag: f64,
-    residual: f64,
-    iterations: usize,
-    /// The physics that ran: "full" with its options, or the fitted model's file.
-    physics: serde_json::Value,
-}
-
 /// Runs `ahv trim`.
 pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
     let d = vehicle::load(args.vehicle.as_deref())?;
@@ -64,44 +48,27 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         viscous: args.viscous == OnOff::On,
         ..Options::default()
     };
-    let m = Flight::new(&args.model, &d, options)?;
-    let t = trim(
-        &m,
-        args.mach,
-        args.altitude,
-        &m.omega(),
-        &m.trim_settings(&d),
-    )?;
-    let lift_to_drag = m.lift_to_drag(&t.state, &[t.elevator, t.fer])?;
-    let out = Output {
-        mach: t.mach,
-        altitude_m: t.altitude,
-        alpha_deg: t.alpha.to_degrees(),
-        elevator_deg: t.elevator.to_degrees(),
-        fer: t.fer,
-        eta: t.eta.clone(),
-        lift_to_drag,
-        residual: t.residual,
-        iterations: t.iterations,
-        physics: match &args.model.model {
-            None => serde_json::json!({"model": "full", "options": options}),
-            Some(spec) => serde_json::json!({"model": spec, "modes": 1}),
-        },
-    };
+    let r = TrimRequest {
+        mach: args.mach,
+        altitude: args.altitude,
+        physics: args.model.physics(&d, options)?,
+    }
+    .run(&d)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
+        let t = &r.trim;
         println!(
             "Mach {} at {} m: α = {:.4}°, δe = {:.4}°, δT = {:.4}, η = {:?}, L/D = {:.3} (scaled residual {:.1e}, {} iterations)",
-            out.mach,
-            out.altitude_m,
-            out.alpha_deg,
-            out.elevator_deg,
-            out.fer,
-            out.eta,
-            out.lift_to_drag,
-            out.residual,
-            out.iterations
+            t.mach,
+            t.altitude,
+            t.alpha.to_degrees(),
+            t.elevator.to_degrees(),
+            t.fer,
+            t.eta,
+            r.lift_to_drag,
+            t.residual,
+            t.iterations
         );
     }
     Ok(())

@@ -1,0 +1,157 @@
+//! One function per figure of the paper, each drawing a typed result of [`ahv::study`] as a
+//! self-contained SVG document.
+
+use ahv::study::linear::{PoleZero, Swept};
+use ahv::study::trim::{MapCell, TrimMap};
+
+use crate::chart::{LineChart, Marker, Series};
+
+/// The four trim figures (Figs. 11–14) as `(file name, SVG)`: α, δe, δT and L/D against
+/// Mach, one line per altitude.
+pub fn trim_maps(map: &TrimMap) -> Vec<(&'static str, String)> {
+    type Column = fn(&MapCell) -> Option<f64>;
+    let figures: [(&str, &str, Column); 4] = [
+        ("fig11_alpha.svg", "trim angle of attack α (deg)", |c| {
+            c.alpha.map(f64::to_degrees)
+        }),
+        ("fig12_elevator.svg", "trim elevator δe (deg)", |c| {
+            c.elevator.map(f64::to_degrees)
+        }),
+        ("fig13_fer.svg", "trim fuel equivalence ratio δT", |c| {
+            c.fer
+        }),
+        ("fig14_lift_to_drag.svg", "lift-to-drag ratio L/D", |c| {
+            c.lift_to_drag
+        }),
+    ];
+    figures
+        .into_iter()
+        .map(|(file, label, value)| {
+            let series = map
+                .altitudes
+                .iter()
+                .map(|&h| Series {
+                    marker: None,
+                    name: format!("{:.0} km", h / 1000.0),
+                    points: map
+                        .cells
+                        .iter()
+                        .filter(|c| c.altitude == h)
+                        .filter_map(|c| value(c).map(|v| (c.mach, v)))
+                        .collect(),
+                })
+                .collect();
+            let chart = LineChart {
+                title: format!("Trimmed level cruise: {label}"),
+                x_label: "Mach number".into(),
+                y_label: label.into(),
+                series,
+            };
+            (file, chart.to_svg())
+        })
+        .collect()
+}
+
+/// Fig. 10: the lowest and highest trimmed altitude at each Mach.
+pub fn envelope(map: &TrimMap) -> String {
+    let edges = map.envelope();
+    let edge = |name: &str, f: fn(&ahv::study::trim::EnvelopeEdge) -> f64| Series {
+        marker: None,
+        name: name.into(),
+        points: edges.iter().map(|e| (e.mach, f(e) / 1000.0)).collect(),
+    };
+    LineChart {
+        title: "Scramjet-powered envelope: trimmed cruise within the engine's limits".into(),
+        x_label: "Mach number".into(),
+        y_label: "altitude (km)".into(),
+        series: vec![
+            edge("upper edge", |e| e.upper),
+            edge("lower edge", |e| e.lower),
+        ],
+    }
+    .to_svg()
+}
+
+/// Figs. 15–16: the rigid-body poles (×) and δe → γ zeros (○) near the origin (the
+/// aeroelastic pair lies an order of magnitude out, in the data).
+pub fn pole_zero(pz: &PoleZero) -> String {
+    let near = |r: &&ahv::study::linear::PoleZeroRow| r.name != "aeroelastic" && r.re.abs() < 50.0;
+    let series = |kind: &str, marker| Series {
+        marker: Some(marker),
+        name: format!("{kind}s"),
+        points: pz
+            .rows
+            .iter()
+            .filter(near)
+            .filter(|r| r.kind == kind)
+            .map(|r| (r.re, r.im))
+            .collect(),
+    };
+    let (first, last) = (pz.points.first(), pz.points.last());
+    let title = match (pz.swept, first, last) {
+        (Swept::Altitude, Some(a), Some(b)) => format!(
+            "Poles and δe→γ zeros, Mach {}, altitude {}–{} km",
+            a.mach,
+            a.altitude / 1000.0,
+            b.altitude / 1000.0
+        ),
+        (Swept::Mach, Some(a), Some(b)) => format!(
+            "Poles and δe→γ zeros at {} km, Mach {}–{}",
+            a.altitude / 1000.0,
+            a.mach,
+            b.mach
+        ),
+        _ => "Poles and δe→γ zeros".into(),
+    };
+    LineChart {
+        title,
+        x_label: "real part (1/s)".into(),
+        y_label: "imaginary part (rad/s)".into(),
+        series: vec![
+            series("pole", Marker::Cross),
+            series("zero", Marker::Circle),
+        ],
+    }
+    .to_svg()
+}
+
+/// A simulated response: V, α, h, η₁ and C_T against time, each as its change from the
+/// start scaled to ±1 so that one chart holds them all.
+pub fn response(sim: &ahv::study::simulate::Simulation, mach: f64, altitude: f64) -> String {
+    use ahv::study::simulate::Sample;
+    let rows = &sim.samples;
+    let norm = |f: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+        let Some(first) = rows.first().map(f) else {
+            return vec![];
+        };
+        let scale = rows
+            .iter()
+            .map(|r| (f(r) - first).abs())
+            .fold(0.0, f64::max)
+            .max(1e-12);
+        rows.iter()
+            .map(|r| (r.time_s, (f(r) - first) / scale))
+            .collect()
+    };
+    let line = |name: &str, points| Series {
+        marker: None,
+        name: name.into(),
+        points,
+    };
+    LineChart {
+        title: format!(
+            "Response from Mach {mach} at {:.0} km (change, scaled to ±1)",
+            altitude / 1000.0
+        ),
+        x_label: "time (s)".into(),
+        y_label: "normalised change".into(),
+        series: vec![
+            line("V", norm(|r| r.speed)),
+            line("α", norm(|r| r.alpha)),
+            line("h", norm(|r| r.altitude_m)),
+            line("η₁", norm(|r| r.eta.first().copied().unwrap_or(0.0))),
+            line("C_T", norm(|r| r.ct)),
+        ],
+    }
+    .to_svg()
+}

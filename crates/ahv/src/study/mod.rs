@@ -1,0 +1,93 @@
+//! Typed requests and results for every analysis the faces run — the command line, the
+//! report, and any program built on the library.
+//!
+//! A request is data: the flight conditions, the sweep, the [`Physics`]. `run` takes the
+//! vehicle [`Description`](crate::description::Description) and returns a result in SI
+//! (radians, kelvin, metres), rows in the request's order and bit-identical for any number
+//! of threads. Results serialise with their units in the names, angles in degrees
+//! (`alpha_deg`) as the command line shows them; `command_line` prints the `ahv` command
+//! that runs the same request.
+//!
+//! ```no_run
+//! use ahv::description::Description;
+//! use ahv::study::{Physics, trim::TrimRequest};
+//! let d = Description::default_vehicle();
+//! let t = TrimRequest { mach: 8.0, altitude: 25_000.0, physics: Physics::default() }.run(&d)?;
+//! println!("α = {:.3}°, L/D = {:.2}", t.trim.alpha.to_degrees(), t.lift_to_drag);
+//! # Ok::<(), ahv::Error>(())
+//! ```
+
+pub mod linear;
+pub mod physics;
+pub mod simulate;
+pub mod trim;
+
+pub use physics::{AnyModel, Physics, Source};
+
+use crate::error::{Limit, Result, check};
+
+/// Most flight conditions one sweep may hold: bounded work before any starts.
+pub const MAX_CONDITIONS: usize = 100_000;
+
+/// Checks that a sweep of `n` conditions is neither empty nor over [`MAX_CONDITIONS`].
+pub(crate) fn check_count(quantity: &'static str, n: usize) -> Result<()> {
+    check(
+        quantity,
+        n as f64,
+        Limit::Within(1.0, MAX_CONDITIONS as f64),
+    )
+}
+
+/// Serialises radians as degrees (a field named `…_deg`).
+pub(crate) fn deg<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_f64(x.to_degrees())
+}
+
+/// Serialises an optional angle in radians as degrees.
+pub(crate) fn deg_opt<S: serde::Serializer>(
+    x: &Option<f64>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match x {
+        Some(x) => s.serialize_some(&x.to_degrees()),
+        None => s.serialize_none(),
+    }
+}
+
+/// `--flag value` pairs for the values of a sweep as the command line takes them: one
+/// value, or `START:STOP:STEP` when evenly spaced.
+pub(crate) fn sweep_text(values: &[f64]) -> String {
+    match values {
+        [] => String::new(),
+        [x] => x.to_string(),
+        [a, b, ..] => {
+            let step = b - a;
+            let even = values
+                .windows(2)
+                .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * step.abs().max(1.0));
+            if even && step > 0.0 {
+                format!("{}:{}:{}", a, values[values.len() - 1], step)
+            } else {
+                values
+                    .iter()
+                    .map(f64::to_string)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            }
+        }
+    }
+}
+
+/// `ahv <words…>` with the vehicle flag where one was given.
+pub(crate) fn command(words: Vec<String>, vehicle: Option<&str>) -> String {
+    let mut s = String::from("ahv");
+    for w in words {
+        s.push(' ');
+        s.push_str(&w);
+    }
+    if let Some(v) = vehicle {
+        s.push_str(" --vehicle ");
+        s.push_str(v);
+    }
+    s
+}

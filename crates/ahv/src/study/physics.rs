@@ -1,0 +1,266 @@
+//! The physics an analysis runs on: the coupled vehicle with its [`Options`], or a fitted
+//! model (paper §4), with the two adjustments the paper's studies make (the 2 Hz first mode
+//! of Table 5, the engine limits lifted for Fig. 15).
+
+use serde::Serialize;
+use serde::ser::SerializeMap;
+
+use crate::description::Description;
+use crate::error::{Error, Limit, Result};
+use crate::fit::FittedModel;
+use crate::model::Model;
+use crate::scalar::Scalar;
+use crate::trim::TrimSettings;
+use crate::vehicle::{Options, Vehicle};
+
+/// Which model an analysis runs on.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Source {
+    /// The coupled vehicle: every field, every coupling.
+    Full,
+    /// Polynomial coefficients (one bending mode), with where they came from: a fit file's
+    /// name, or `"paper"` for the paper's published polynomials.
+    Fitted {
+        /// File name or `"paper"`, for provenance and the equivalent command line.
+        name: String,
+        /// The model.
+        model: Box<FittedModel>,
+    },
+}
+
+/// The physics of an analysis. Its JSON form is what every result says it ran:
+/// `{"model": "full", "options": {…}}` or `{"model": "fit.json", "modes": 1}`, plus the
+/// adjustments where made.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Physics {
+    /// How the coupled vehicle is assembled (a fitted model takes its gravity only).
+    pub options: Options,
+    /// Full physics or a fitted model.
+    pub source: Source,
+    /// Scale every modal frequency so that the first is this (Hz): the paper's
+    /// low-frequency structure of Table 5 (2 Hz).
+    pub first_mode_hz: Option<f64>,
+    /// The engine's operating limits (dynamic pressure, mass flow); without them a trim
+    /// outside the scramjet envelope can be analysed (the paper's Fig. 15 reaches 181 kPa).
+    pub engine_limits: bool,
+}
+
+impl Default for Physics {
+    /// The full physics with [`Options::default`], engine limits on.
+    fn default() -> Self {
+        Physics::full(Options::default())
+    }
+}
+
+impl Physics {
+    /// The coupled vehicle with `options`.
+    pub fn full(options: Options) -> Physics {
+        Physics {
+            options,
+            source: Source::Full,
+            first_mode_hz: None,
+            engine_limits: true,
+        }
+    }
+
+    /// A fitted model named `name` (its file, or `"paper"`).
+    pub fn fitted(name: impl Into<String>, model: FittedModel) -> Physics {
+        Physics {
+            source: Source::Fitted {
+                name: name.into(),
+                model: Box::new(model),
+            },
+            ..Physics::default()
+        }
+    }
+
+    /// The same physics with `modes` flexible modes.
+    pub fn with_modes(mut self, modes: usize) -> Physics {
+        self.options.modes = modes;
+        self
+    }
+
+    /// The flags of an `ahv` command that choose this physics (only those that differ from
+    /// the defaults).
+    pub fn flags(&self) -> Vec<String> {
+        let d = Options::default();
+        let o = &self.options;
+        let mut f = vec![];
+        if o.modes != d.modes {
+            f.extend(["--modes".into(), o.modes.to_string()]);
+        }
+        if o.structure_temperature != d.structure_temperature {
+            f.extend([
+                "--structure-temperature".into(),
+                o.structure_temperature.to_string(),
+            ]);
+        }
+        if o.viscous != d.viscous {
+            f.extend(["--viscous".into(), "off".into()]);
+        }
+        if let Source::Fitted { name, .. } = &self.source {
+            f.extend(["--model".into(), name.clone()]);
+        }
+        if let Some(hz) = self.first_mode_hz {
+            f.extend(["--first-mode-hz".into(), hz.to_string()]);
+        }
+        if !self.engine_limits {
+            f.extend(["--engine-limits".into(), "off".into()]);
+        }
+        f
+    }
+}
+
+impl Serialize for Physics {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        match &self.source {
+            Source::Full => {
+                m.serialize_entry("model", "full")?;
+                m.serialize_entry("options", &self.options)?;
+            }
+            Source::Fitted { name, .. } => {
+                m.serialize_entry("model", name)?;
+                m.serialize_entry("modes", &1)?;
+            }
+        }
+        if let Some(hz) = self.first_mode_hz {
+            m.serialize_entry("first_mode_Hz", &hz)?;
+        }
+        if !self.engine_limits {
+            m.serialize_entry("engine_limits", &false)?;
+        }
+        m.end()
+    }
+}
+
+/// The full physics or a fitted model, behind one [`Model`]: what every flight analysis of
+/// [`crate::study`] runs on.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum AnyModel {
+    /// The coupled vehicle.
+    Full(Box<Vehicle>),
+    /// Polynomial coefficients (one mode).
+    Fitted(Box<FittedModel>),
+}
+
+impl AnyModel {
+    /// The model `p` describes for vehicle `d`.
+    ///
+    /// # Errors
+    /// An invalid vehicle or options; a fitted model asked for more than one mode; a first
+    /// mode frequency that is not positive.
+    pub fn new(d: &Description, p: &Physics) -> Result<AnyModel> {
+        let mut m = match &p.source {
+            Source::Full => AnyModel::Full(Box::new(Vehicle::new(d, p.options)?)),
+            Source::Fitted { model, .. } => {
+                if p.options.modes != 1 {
+                    return Err(Error::OutOfRange {
+                        quantity: "bending modes of a fitted model",
+                        value: p.options.modes as f64,
+                        limit: Limit::Within(1.0, 1.0),
+                    });
+                }
+                let mut f = model.clone();
+                f.gravity = p.options.gravity;
+                AnyModel::Fitted(f)
+            }
+        };
+        if let Some(hz) = p.first_mode_hz {
+            crate::error::check("first bending mode (Hz)", hz, Limit::Within(1e-3, 1e3))?;
+            m.scale_first_mode(hz * std::f64::consts::TAU);
+        }
+        if !p.engine_limits {
+            m.lift_engine_limits();
+        }
+        Ok(m)
+    }
+
+    fn scale_first_mode(&mut self, omega: f64) {
+        match self {
+            AnyModel::Full(v) => {
+                let k = omega / v.omega[0];
+                v.omega.iter_mut().for_each(|w| *w *= k);
+            }
+            AnyModel::Fitted(f) => f.vehicle.omega_rad_s = omega,
+        }
+    }
+
+    fn lift_engine_limits(&mut self) {
+        if let AnyModel::Full(v) = self {
+            v.engine = v.engine.without_operating_limits();
+        }
+    }
+
+    /// Modal frequencies (rad/s).
+    pub fn omega(&self) -> Vec<f64> {
+        match self {
+            AnyModel::Full(v) => v.omega.clone(),
+            AnyModel::Fitted(f) => vec![f.vehicle.omega_rad_s],
+        }
+    }
+
+    /// The vehicle's trim bounds, narrowed to a fitted model's box.
+    pub fn trim_settings(&self, d: &Description) -> TrimSettings {
+        let s = TrimSettings::for_vehicle(d);
+        match self {
+            AnyModel::Full(_) => s,
+            AnyModel::Fitted(f) => f.trim_settings(s),
+        }
+    }
+
+    /// Thrust coefficient at state `x` and controls `u` (the engine alone on the full
+    /// physics).
+    ///
+    /// # Errors
+    /// The model's validity errors at `(x, u)`.
+    pub fn ct(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
+        match self {
+            AnyModel::Full(v) => Ok(v.engine_at(&v.engine, x, u[1])?.ct),
+            AnyModel::Fitted(f) => Ok(f.state_coefficients(x, u)?.0[3]),
+        }
+    }
+
+    /// Lift-to-drag ratio at state `x` and controls `u`.
+    ///
+    /// # Errors
+    /// The model's validity errors at `(x, u)`.
+    pub fn lift_to_drag(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
+        match self {
+            AnyModel::Full(v) => {
+                let f = v.forces(x, u)?;
+                Ok(f.lift / f.drag)
+            }
+            AnyModel::Fitted(f) => {
+                let (c, _) = f.state_coefficients(x, u)?;
+                Ok(c[0] / c[1])
+            }
+        }
+    }
+}
+
+impl Model for AnyModel {
+    fn modes(&self) -> usize {
+        match self {
+            AnyModel::Full(v) => v.modes(),
+            AnyModel::Fitted(f) => f.modes(),
+        }
+    }
+
+    fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
+        match self {
+            AnyModel::Full(v) => v.derivatives(x, u),
+            AnyModel::Fitted(f) => f.derivatives(x, u),
+        }
+    }
+
+    fn derivatives_f64(&self, x: &[f64], u: &[f64; 2]) -> Result<Vec<f64>> {
+        match self {
+            AnyModel::Full(v) => v.derivatives_f64(x, u),
+            AnyModel::Fitted(f) => f.derivatives_f64(x, u),
+        }
+    }
+}
