@@ -155,3 +155,115 @@ pub fn response(sim: &ahv::study::simulate::Simulation, mach: f64, altitude: f64
     }
     .to_svg()
 }
+
+/// Fig. 3 for this vehicle: C_D inviscid and total against α, one pair of lines per Mach
+/// number and elevator setting.
+pub fn drag(rows: &[ahv::study::aero::AeroRow], altitude: f64) -> String {
+    use ahv::study::aero::AeroRow;
+    let mut keys: Vec<(f64, f64)> = rows.iter().map(|r| (r.mach, r.elevator)).collect();
+    keys.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    keys.dedup();
+    let max_share = rows.iter().map(|r| r.viscous_share).fold(0.0_f64, f64::max);
+    let mut series = Vec::new();
+    for (mach, e) in keys {
+        let pick = |f: fn(&AeroRow) -> f64| -> Vec<(f64, f64)> {
+            rows.iter()
+                .filter(|r| r.mach == mach && r.elevator == e)
+                .map(|r| (r.alpha.to_degrees(), f(r)))
+                .collect()
+        };
+        let tag = format!("M {mach}, δe {}°", e.to_degrees());
+        series.push(Series {
+            marker: None,
+            name: format!("C_D inviscid, {tag}"),
+            points: pick(|r| r.cd_inviscid),
+        });
+        series.push(Series {
+            marker: None,
+            name: format!("C_D total, {tag}"),
+            points: pick(|r| r.cd),
+        });
+    }
+    LineChart {
+        title: format!(
+            "Drag at {:.0} km: viscous share up to {:.0} %",
+            altitude / 1000.0,
+            100.0 * max_share
+        ),
+        x_label: "angle of attack α (deg)".into(),
+        y_label: "drag coefficient C_D".into(),
+        series,
+    }
+    .to_svg()
+}
+
+/// Fig. 6: C_T against α, one line per δT.
+pub fn thrust(lines: &[ahv::study::engine::ThrustLine], mach: f64, altitude: f64) -> String {
+    LineChart {
+        title: format!(
+            "Thrust coefficient at Mach {mach} and {:.0} km",
+            altitude / 1000.0
+        ),
+        x_label: "angle of attack α (deg)".into(),
+        y_label: "thrust coefficient C_T".into(),
+        series: lines
+            .iter()
+            .map(|l| Series {
+                marker: None,
+                name: format!("δT = {}", l.fer),
+                points: l.points.iter().map(|&(a, c)| (a.to_degrees(), c)).collect(),
+            })
+            .collect(),
+    }
+    .to_svg()
+}
+
+/// Fig. 4: the mode shapes along the fuselage.
+pub fn modes(m: &ahv::study::structure::Modes) -> String {
+    LineChart {
+        title: format!("Fuselage bending modes at {:.0} K", m.temperature),
+        x_label: "x from the nose (m)".into(),
+        y_label: "mode shape φ (φ(0) = 2)".into(),
+        series: m
+            .modes
+            .iter()
+            .map(|r| Series {
+                marker: None,
+                name: format!("mode {} ({:.2} rad/s)", r.mode, r.omega_rad_s),
+                points: r.shape.clone(),
+            })
+            .collect(),
+    }
+    .to_svg()
+}
+
+/// Fig. 7: the change of C_T after a bending disturbance, one line per case.
+pub fn thrust_response(
+    cases: &[ahv::study::aeroelastic::ResponseCase],
+    r: &ahv::study::aeroelastic::ResponseRequest,
+) -> String {
+    LineChart {
+        title: format!(
+            "C_T change after a bending disturbance η₁ = {} ({} modes, {:.0} km)",
+            r.eta0,
+            r.modes,
+            r.altitude / 1000.0
+        ),
+        x_label: "time (s)".into(),
+        y_label: "C_T − C_T(undisturbed)".into(),
+        series: cases
+            .iter()
+            .map(|c| Series {
+                marker: None,
+                name: format!("Mach {}, {} K", c.mach, c.temperature),
+                points: c
+                    .time_s
+                    .iter()
+                    .copied()
+                    .zip(c.ct.iter().map(|v| v - c.undisturbed))
+                    .collect(),
+            })
+            .collect(),
+    }
+    .to_svg()
+}

@@ -65,24 +65,30 @@ pub enum EngineStatus {
     ShockIngestion,
 }
 
-/// Flow state at one station.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Flow state at one station. Serialises with units in the names.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StationState<T> {
     /// Station number of Table 2 (0, 1, 3, 4, 9, 10).
     pub station: u8,
     /// Mach number.
     pub mach: T,
     /// Static pressure (Pa).
+    #[serde(rename = "pressure_Pa")]
     pub pressure: T,
     /// Static temperature (K).
+    #[serde(rename = "temperature_K")]
     pub temperature: T,
     /// Density (kg/m³).
+    #[serde(rename = "density_kg_m3")]
     pub density: T,
     /// Speed (m/s).
+    #[serde(rename = "velocity_m_s")]
     pub velocity: T,
     /// Flow area (m²).
+    #[serde(rename = "area_m2")]
     pub area: T,
     /// Mass flow (kg/s).
+    #[serde(rename = "mass_flow_kg_s")]
     pub mass_flow: T,
 }
 

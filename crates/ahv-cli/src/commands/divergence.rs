@@ -3,12 +3,9 @@
 
 use std::path::PathBuf;
 
-use ahv::atmosphere::us76;
-use ahv::dynamics::flexible_poles;
-use ahv::model::Model;
-use ahv::vehicle::{Options, Vehicle};
+use ahv::study::aeroelastic::DivergenceRequest;
+use ahv::vehicle::Options;
 use clap::Args;
-use serde::Serialize;
 
 use crate::args::{Sweep, finite, sweep};
 use crate::commands::aero::OnOff;
@@ -53,76 +50,24 @@ pub struct DivergenceArgs {
     json: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct Row {
-    mach: f64,
-    /// Largest real part of the flexible poles (absent where the model is invalid).
-    max_real_part_1_s: Option<f64>,
-    poles: Vec<[f64; 2]>,
-    /// Why the model cannot be evaluated at this Mach (engine limits, …).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<String>,
-}
-
-#[derive(Debug, Serialize)]
-struct Output {
-    altitude_m: f64,
-    divergence_mach: Option<f64>,
-    rows: Vec<Row>,
-    /// The physics options that ran.
-    options: Options,
-}
-
 /// Runs `ahv divergence`.
 pub fn run(args: &DivergenceArgs) -> anyhow::Result<()> {
     let d = vehicle::load(args.vehicle.as_deref())?;
-    let v = Vehicle::new(
-        &d,
-        Options {
+    let out = DivergenceRequest {
+        machs: args.mach.values(),
+        altitude: args.altitude,
+        alpha: args.alpha.to_radians(),
+        elevator: args.elevator.to_radians(),
+        fer: args.fer,
+        options: Options {
             modes: args.modes,
             structure_temperature: args.structure_temperature,
             viscous: args.viscous == OnOff::On,
             deflection_incidence: args.deflection_incidence,
             ..Options::default()
         },
-    )?;
-    let air = us76(args.altitude)?;
-    let mut rows = Vec::new();
-    for mach in args.mach.values() {
-        let mut x = vec![0.0; v.states()];
-        x[0] = mach * air.speed_of_sound;
-        x[1] = args.alpha.to_radians();
-        x[3] = x[1];
-        x[4] = args.altitude;
-        rows.push(
-            match flexible_poles(&v, &x, &[args.elevator.to_radians(), args.fer]) {
-                Ok(poles) => Row {
-                    mach,
-                    max_real_part_1_s: Some(
-                        poles.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max),
-                    ),
-                    poles: poles.iter().map(|p| [p.0, p.1]).collect(),
-                    error: None,
-                },
-                Err(e) => Row {
-                    mach,
-                    max_real_part_1_s: None,
-                    poles: Vec::new(),
-                    error: Some(e.to_string()),
-                },
-            },
-        );
     }
-    let divergence_mach = rows
-        .iter()
-        .find(|r| r.max_real_part_1_s.is_some_and(|m| m > 0.0))
-        .map(|r| r.mach);
-    let out = Output {
-        altitude_m: args.altitude,
-        divergence_mach,
-        rows,
-        options: v.options,
-    };
+    .run(&d)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());

@@ -90,6 +90,11 @@ impl PointArgs {
                 ..Options::default()
             },
         )?;
+        if let Some(hz) = self.first_mode_hz.filter(|&hz| hz <= 0.0) {
+            return Err(crate::bad_input(anyhow::anyhow!(
+                "--first-mode-hz {hz} must be > 0"
+            )));
+        }
         p.first_mode_hz = self.first_mode_hz;
         p.engine_limits = self.engine_limits == OnOff::On;
         Ok(p)

@@ -2,9 +2,8 @@
 
 use std::path::PathBuf;
 
-use ahv::structure::{Beam, youngs_modulus};
+use ahv::study::structure::ModesRequest;
 use clap::Args;
-use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::vehicle;
@@ -30,79 +29,16 @@ pub struct StructureArgs {
     json: bool,
 }
 
-#[derive(Debug, Serialize)]
-struct Output {
-    #[serde(rename = "temperature_K")]
-    temperature_k: f64,
-    #[serde(rename = "youngs_modulus_Pa")]
-    youngs_modulus_pa: f64,
-    length_m: f64,
-    mass_per_length_kg_m: f64,
-    damping: f64,
-    modes: Vec<ModeRow>,
-}
-
-#[derive(Debug, Serialize)]
-struct ModeRow {
-    mode: usize,
-    lambda: f64,
-    /// The paper's β_i (eq. 28): the uniform beam only.
-    beta: Option<f64>,
-    omega_rad_s: f64,
-    #[serde(rename = "frequency_Hz")]
-    frequency_hz: f64,
-}
-
 /// Runs `ahv structure`.
 pub fn run(args: &StructureArgs) -> anyhow::Result<()> {
     let d = vehicle::load(args.vehicle.as_deref())?;
-    let beam = Beam::new(&d, args.modes)?;
-    let celsius = args.temperature - 273.15;
-    let omega = beam.frequencies(celsius)?;
-    let out = Output {
-        temperature_k: args.temperature,
-        youngs_modulus_pa: youngs_modulus(celsius)?,
-        length_m: beam.length,
-        mass_per_length_kg_m: beam.mass_per_length,
-        damping: beam.damping,
-        modes: beam
-            .modes
-            .iter()
-            .zip(&omega)
-            .enumerate()
-            .map(|(i, (m, &w))| ModeRow {
-                mode: i + 1,
-                lambda: m.lambda,
-                beta: m.beta,
-                omega_rad_s: w,
-                frequency_hz: w / (2.0 * std::f64::consts::PI),
-            })
-            .collect(),
-    };
+    let out = ModesRequest {
+        temperature: args.temperature,
+        modes: args.modes,
+    }
+    .run(&d)?;
     if let Some(path) = &args.plot {
-        use ahv_report::chart::{LineChart, Series};
-        let series = beam
-            .modes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| Series {
-                marker: None,
-                name: format!("mode {} ({:.2} rad/s)", i + 1, omega[i]),
-                points: (0..=200)
-                    .map(|k| {
-                        let x = beam.length * k as f64 / 200.0;
-                        (x, m.value(x) * (beam.mass_per_length * beam.length).sqrt())
-                    })
-                    .collect(),
-            })
-            .collect();
-        let chart = LineChart {
-            title: format!("Fuselage bending modes at {:.0} K", args.temperature),
-            x_label: "x from the nose (m)".into(),
-            y_label: "mode shape φ (φ(0) = 2)".into(),
-            series,
-        };
-        write_atomic(path, chart.to_svg().as_bytes())?;
+        write_atomic(path, ahv_report::figures::modes(&out).as_bytes())?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -110,11 +46,7 @@ pub fn run(args: &StructureArgs) -> anyhow::Result<()> {
     }
     println!(
         "T = {:.2} K, E = {:.4e} Pa, l = {:.3} m, m̃ = {:.1} kg/m, ζ = {}",
-        out.temperature_k,
-        out.youngs_modulus_pa,
-        out.length_m,
-        out.mass_per_length_kg_m,
-        out.damping
+        out.temperature, out.youngs_modulus, out.length_m, out.mass_per_length_kg_m, out.damping
     );
     println!(
         "{:>4} {:>12} {:>10} {:>12} {:>10}",

@@ -17,10 +17,15 @@
 //! # Ok::<(), ahv::Error>(())
 //! ```
 
+pub mod aero;
+pub mod aeroelastic;
+pub mod engine;
 pub mod linear;
 pub mod physics;
 pub mod simulate;
+pub mod structure;
 pub mod trim;
+pub mod validation;
 
 pub use physics::{AnyModel, Physics, Source};
 
