@@ -335,6 +335,20 @@ pub struct MeshResolution {
 }
 
 impl Description {
+    /// SHA-256 (lowercase hex) of the description's canonical TOML: the same for any file
+    /// that describes the same vehicle, whatever its comments, order or spacing. Databases
+    /// and fits record it so that a fit is never flown on another vehicle.
+    pub fn fingerprint(&self) -> String {
+        use sha2::{Digest, Sha256};
+        // Serialising plain data (numbers, strings, tables) cannot fail; an empty text
+        // would still give a fingerprint, only a useless one.
+        let text = toml::to_string(self).unwrap_or_default();
+        Sha256::digest(text.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
     /// The embedded default vehicle.
     pub fn default_vehicle() -> Description {
         // The embedded file is checked by a unit test; failing here is a build defect.

@@ -67,7 +67,7 @@ pub struct Forces<T> {
 }
 
 /// Gravity model.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Gravity {
     /// Constant g₀ over a flat earth (the paper's eq. 37).

@@ -23,7 +23,7 @@ use crate::thermal::{Freestream, ThermalModel};
 /// How the vehicle is assembled: the physics every command uses by default is
 /// [`Options::default`] (viscous, one mode at 310.15 K, flat earth), and every JSON output
 /// carries the options it ran with (this struct, serialised).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Options {
     /// Flexible modes (1–4 in the paper's studies).
     pub modes: usize,

@@ -45,15 +45,6 @@ pub fn load_with_text(path: Option<&Path>) -> anyhow::Result<(Description, Strin
     }
 }
 
-/// SHA-256 of a vehicle file's text, as lowercase hex.
-pub fn sha256(text: &str) -> String {
-    use sha2::{Digest, Sha256};
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
 /// Runs an `ahv vehicle` subcommand.
 pub fn run(cmd: &VehicleCommand) -> anyhow::Result<()> {
     match cmd {

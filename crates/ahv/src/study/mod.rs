@@ -19,6 +19,7 @@
 
 pub mod aero;
 pub mod aeroelastic;
+pub mod database;
 pub mod engine;
 pub mod linear;
 pub mod physics;
@@ -30,6 +31,19 @@ pub mod validation;
 pub use physics::{AnyModel, Physics, Source};
 
 use crate::error::{Limit, Result, check};
+
+/// Hears how a long analysis goes (a face draws a progress bar); every method does nothing
+/// by default, and `()` is the silent listener.
+pub trait Progress: Sync {
+    /// A phase of `total` steps begins.
+    fn start(&self, _what: &'static str, _total: u64) {}
+    /// One step is done (called from any thread).
+    fn tick(&self) {}
+    /// The analysis is done.
+    fn finish(&self) {}
+}
+
+impl Progress for () {}
 
 /// Most flight conditions one sweep may hold: bounded work before any starts.
 pub const MAX_CONDITIONS: usize = 100_000;
