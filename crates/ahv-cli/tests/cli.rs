@@ -725,7 +725,9 @@ fn database_fit_and_fitted_trim_work_together_and_are_deterministic() {
     let other = scratch("other-vehicle.toml");
     std::fs::write(
         &other,
-        stdout(&["vehicle", "default"]) + "# the same numbers, another file\n",
+        // Another vehicle: one number differs (a comment alone would not: the vehicle is
+        // identified by its content, not its file's text).
+        stdout(&["vehicle", "default"]).replacen("damping = 0.02", "damping = 0.03", 1),
     )
     .unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![

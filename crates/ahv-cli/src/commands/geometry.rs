@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use ahv::geometry::{Geometry, Mesh, export, stl};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use serde::Serialize;
 
 use crate::commands::vehicle;
 use crate::output::write_atomic;
@@ -109,45 +108,6 @@ impl Surface {
     }
 }
 
-/// JSON of `ahv geometry summary`; field names are part of the stable interface.
-#[derive(Debug, Serialize)]
-struct Summary {
-    panels: usize,
-    vertices: usize,
-    closed: bool,
-    open_edges: usize,
-    total_area_m2: f64,
-    planform_area_m2: f64,
-    volume_m3: f64,
-    bbox_min_m: [f64; 3],
-    bbox_max_m: [f64; 3],
-    wetted_area_m2: Vec<ComponentArea>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    flow_path: Option<FlowPathJson>,
-}
-
-#[derive(Debug, Serialize)]
-struct ComponentArea {
-    component: &'static str,
-    area_m2: f64,
-}
-
-#[derive(Debug, Serialize)]
-struct FlowPathJson {
-    ramp_angle_deg: f64,
-    cowl_lip_x_m: f64,
-    cowl_lip_z_m: f64,
-    inlet_height_m: f64,
-    width_m: f64,
-    exit_x_m: f64,
-    exit_height_m: f64,
-    afterbody_end_x_m: f64,
-    inlet_area_m2: f64,
-    combustor_area_m2: f64,
-    exit_area_m2: f64,
-    nozzle_area_ratio: f64,
-}
-
 /// Runs an `ahv geometry` subcommand.
 pub fn run(cmd: &GeometryCommand) -> anyhow::Result<()> {
     match cmd {
@@ -177,48 +137,11 @@ pub fn run(cmd: &GeometryCommand) -> anyhow::Result<()> {
 fn summary(args: &SummaryArgs) -> anyhow::Result<()> {
     let surface = Surface::load(&args.source)?;
     let mesh = surface.mesh();
-    let props = mesh.properties();
-    let check = mesh.check();
     let flow_path = match &surface {
-        Surface::Vehicle(g) => {
-            let f = g.flow_path;
-            Some(FlowPathJson {
-                ramp_angle_deg: f.ramp_angle.to_degrees(),
-                cowl_lip_x_m: f.cowl_lip_x,
-                cowl_lip_z_m: f.cowl_lip_z,
-                inlet_height_m: f.inlet_height,
-                width_m: f.width,
-                exit_x_m: f.exit_x,
-                exit_height_m: f.exit_height,
-                afterbody_end_x_m: f.afterbody_end_x,
-                inlet_area_m2: f.inlet_area,
-                combustor_area_m2: f.combustor_area,
-                exit_area_m2: f.exit_area,
-                nozzle_area_ratio: f.nozzle_area_ratio,
-            })
-        }
+        Surface::Vehicle(g) => Some(&g.flow_path),
         Surface::User(_) => None,
     };
-    let s = Summary {
-        panels: props.panels,
-        vertices: mesh.vertices.len(),
-        closed: check.is_valid(),
-        open_edges: check.open_edges,
-        total_area_m2: props.total_area,
-        planform_area_m2: props.planform_area,
-        volume_m3: props.volume,
-        bbox_min_m: props.bbox_min,
-        bbox_max_m: props.bbox_max,
-        wetted_area_m2: props
-            .wetted_area
-            .iter()
-            .map(|&(c, a)| ComponentArea {
-                component: c.name(),
-                area_m2: a,
-            })
-            .collect(),
-        flow_path,
-    };
+    let s = ahv::study::geometry::summary(mesh, flow_path);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());

@@ -21,6 +21,7 @@ pub mod aero;
 pub mod aeroelastic;
 pub mod database;
 pub mod engine;
+pub mod geometry;
 pub mod linear;
 pub mod physics;
 pub mod simulate;
