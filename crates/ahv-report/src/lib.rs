@@ -3,4 +3,5 @@
 
 pub mod chart;
 pub mod figures;
+pub mod report;
 pub mod three_view;

@@ -1,0 +1,571 @@
+//! The paper's whole study for one vehicle as a [`Plan`] of typed requests, run in process;
+//! the page ([`page`]) is built from the typed results, and every figure carries the `ahv`
+//! command line that regenerates it.
+
+mod html;
+pub mod page;
+
+use std::time::Instant;
+
+use ahv::description::Description;
+use ahv::fit::FitSettings;
+use ahv::geometry::Geometry;
+use ahv::io::database::{self as dbio, Samples};
+use ahv::io::fit::FitFile;
+use ahv::study::aero::{AeroBody, AeroRow, AeroSweepRequest};
+use ahv::study::aeroelastic::{Divergence, DivergenceRequest, ResponseCase, ResponseRequest};
+use ahv::study::database::{Database, DatabaseRequest, FitRequest, GridChoice};
+use ahv::study::engine::{EnginePoint, EngineRequest, ThrustLine};
+use ahv::study::geometry::Summary;
+use ahv::study::linear::{LinearRequest, LinearResult, PoleZero, PoleZeroRequest, Swept};
+use ahv::study::structure::{Modes, ModesRequest};
+use ahv::study::trim::{TrimMap, TrimMapRequest};
+use ahv::study::validation::Comparison;
+use ahv::study::{Physics, Progress};
+use ahv::vehicle::Options;
+use serde::Serialize;
+
+use crate::figures;
+
+/// Every request of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Fig. 3: drag against α at Mach 8, viscous.
+    pub drag: AeroSweepRequest,
+    /// Surface Cp and heating at the cruise α (VTK).
+    pub surface: AeroSweepRequest,
+    /// Fig. 4: four beam modes.
+    pub modes: ModesRequest,
+    /// Fig. 6: the engine at Mach 8 (and its C_T map).
+    pub engine: EngineRequest,
+    /// Fig. 7.
+    pub response: ResponseRequest,
+    /// The divergence sweep.
+    pub divergence: DivergenceRequest,
+    /// Table 3's database around the cruise trim.
+    pub database: DatabaseRequest,
+    /// The fits of it.
+    pub fit: FitSettings,
+    /// Figs. 10–14.
+    pub trim_map: TrimMapRequest,
+    /// The design point: poles, zeros, Table 4.
+    pub linear: LinearRequest,
+    /// Fig. 15.
+    pub fig15: PoleZeroRequest,
+    /// Fig. 16.
+    pub fig16: PoleZeroRequest,
+    /// Table 5: the first mode at 2 Hz.
+    pub table5: LinearRequest,
+}
+
+fn range(start: f64, stop: f64, step: f64) -> Vec<f64> {
+    let n = ((stop - start) / step + 1e-9).floor() as usize;
+    (0..=n).map(|i| start + i as f64 * step).collect()
+}
+
+/// `quick` or `full`.
+fn pick<T>(quick: bool, quick_value: T, full: T) -> T {
+    if quick { quick_value } else { full }
+}
+
+fn radians(v: Vec<f64>) -> Vec<f64> {
+    v.into_iter().map(f64::to_radians).collect()
+}
+
+impl Plan {
+    /// The full study: the paper's sweeps at their resolution.
+    pub fn full() -> Plan {
+        Plan::with(false)
+    }
+
+    /// Coarser sweeps for a fast look (the tests use it); the same stages and figures.
+    pub fn quick() -> Plan {
+        Plan::with(true)
+    }
+
+    fn with(quick: bool) -> Plan {
+        let physics = Physics::default();
+        let linear = LinearRequest {
+            mach: 8.0,
+            altitude: 25_000.0,
+            physics: physics.clone(),
+        };
+        let mut table5 = linear.clone();
+        table5.physics.first_mode_hz = Some(2.0);
+        let mut fig15_physics = physics.clone();
+        fig15_physics.engine_limits = false;
+        Plan {
+            drag: AeroSweepRequest {
+                machs: vec![8.0],
+                altitude: 25_000.0,
+                alphas: radians(pick(quick, range(-4.0, 8.0, 4.0), range(-5.0, 10.0, 1.0))),
+                elevators: vec![0.0],
+                viscous: true,
+                wall: None,
+            },
+            surface: AeroSweepRequest {
+                machs: vec![8.0],
+                altitude: 25_000.0,
+                alphas: vec![3.5f64.to_radians()],
+                elevators: vec![0.0],
+                viscous: true,
+                wall: None,
+            },
+            modes: ModesRequest {
+                temperature: 310.15,
+                modes: 4,
+            },
+            engine: EngineRequest {
+                mach: 8.0,
+                altitude: 25_000.0,
+                alpha: 3f64.to_radians(),
+                fer: 0.3,
+                eta: 0.0,
+            },
+            response: ResponseRequest {
+                duration: pick(quick, 1.0, 2.0),
+                ..ResponseRequest::default()
+            },
+            divergence: DivergenceRequest::default(),
+            database: DatabaseRequest {
+                grid: GridChoice::AroundTrim {
+                    mach: 8.0,
+                    levels: pick(quick, 3, 4),
+                },
+                altitude: 25_000.0,
+                holdout: pick(quick, 100, 1000),
+                seed: 1,
+                options: Options::default(),
+            },
+            fit: FitSettings::default(),
+            trim_map: TrimMapRequest {
+                machs: pick(quick, range(6.0, 10.0, 2.0), range(6.0, 12.0, 0.5)),
+                altitudes: pick(
+                    quick,
+                    range(22_000.0, 28_000.0, 3000.0),
+                    range(22_000.0, 34_000.0, 3000.0),
+                ),
+                physics: physics.clone(),
+            },
+            fig15: PoleZeroRequest {
+                swept: Swept::Altitude,
+                values: pick(
+                    quick,
+                    range(24_000.0, 26_000.0, 2000.0),
+                    range(22_000.0, 26_000.0, 1000.0),
+                ),
+                mach: 8.0,
+                altitude: 25_000.0,
+                physics: fig15_physics,
+            },
+            fig16: PoleZeroRequest {
+                swept: Swept::Mach,
+                values: pick(quick, range(7.0, 9.0, 1.0), range(7.0, 9.0, 0.5)),
+                mach: 8.0,
+                altitude: 25_000.0,
+                physics,
+            },
+            linear,
+            table5,
+        }
+    }
+}
+
+/// How one stage went.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stage {
+    /// Short id.
+    pub id: &'static str,
+    /// What it makes.
+    pub title: &'static str,
+    /// The `ahv` command that makes the same.
+    pub command: String,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Whether it ran.
+    pub ok: bool,
+    /// Why not.
+    pub error: Option<String>,
+}
+
+/// The typed result of every stage that ran.
+#[derive(Debug, Clone, Default)]
+#[allow(missing_docs)]
+pub struct Results {
+    pub geometry: Option<Summary>,
+    pub drag: Option<Vec<AeroRow>>,
+    pub modes: Option<Modes>,
+    pub engine: Option<(EnginePoint, Vec<ThrustLine>)>,
+    pub response: Option<Vec<ResponseCase>>,
+    pub divergence: Option<Divergence>,
+    pub validation: Option<Vec<Comparison>>,
+    pub database: Option<Database>,
+    pub fit: Option<FitFile>,
+    pub trim_map: Option<TrimMap>,
+    pub linear: Option<LinearResult>,
+    pub fig15: Option<PoleZero>,
+    pub fig16: Option<PoleZero>,
+    pub table5: Option<LinearResult>,
+}
+
+/// A finished report: the page, the data files behind it and how each stage went.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// `index.html`.
+    pub page: String,
+    /// Files under the report folder, by relative path (`data/…`).
+    pub files: Vec<(String, Vec<u8>)>,
+    /// The stages in order.
+    pub stages: Vec<Stage>,
+    /// The typed results the page was built from.
+    pub results: Results,
+}
+
+/// A failed stage's error, as text for the page.
+type StageResult = Result<(), String>;
+
+struct Run<'a> {
+    d: &'a Description,
+    files: Vec<(String, Vec<u8>)>,
+    stages: Vec<Stage>,
+    results: Results,
+    progress: &'a dyn Progress,
+}
+
+impl Run<'_> {
+    fn stage(
+        &mut self,
+        id: &'static str,
+        title: &'static str,
+        command: String,
+        f: impl FnOnce(&mut Self) -> StageResult,
+    ) {
+        let start = Instant::now();
+        let r = f(self);
+        self.stages.push(Stage {
+            id,
+            title,
+            command,
+            seconds: start.elapsed().as_secs_f64(),
+            ok: r.is_ok(),
+            error: r.err(),
+        });
+        self.progress.tick();
+    }
+
+    fn file(&mut self, path: &str, bytes: impl Into<Vec<u8>>) {
+        self.files.push((path.into(), bytes.into()));
+    }
+
+    fn json(&mut self, path: &str, v: &impl Serialize) -> StageResult {
+        let text = serde_json::to_string_pretty(v).map_err(|e| e.to_string())? + "\n";
+        self.file(path, text);
+        Ok(())
+    }
+}
+
+fn text<T, E: std::fmt::Display>(r: Result<T, E>) -> Result<T, String> {
+    r.map_err(|e| e.to_string())
+}
+
+/// How many stages [`Plan::run`] runs (for a progress bar).
+pub const STAGES: u64 = 16;
+
+impl Plan {
+    /// Runs every stage on vehicle `d` (its file `vehicle`, whose TOML is `toml`, or the
+    /// embedded default), one after the other, a failed stage recorded and the rest run.
+    ///
+    /// # Errors
+    /// [`EveryStageFailed`] when no stage ran (an unusable vehicle).
+    pub fn run(
+        &self,
+        d: &Description,
+        vehicle: Option<&str>,
+        toml: &str,
+        progress: &dyn Progress,
+    ) -> Result<Report, EveryStageFailed> {
+        progress.start("report", STAGES);
+        let mut r = Run {
+            d,
+            files: vec![],
+            stages: vec![],
+            results: Results::default(),
+            progress,
+        };
+        let v = vehicle;
+        let cmd = |words: &str| ahv_command(words, v);
+        r.stage(
+            "three_view",
+            "Three-view",
+            cmd("geometry three-view --out data/three_view.svg"),
+            |r| {
+                let g = text(Geometry::new(r.d))?;
+                r.file(
+                    "data/three_view.svg",
+                    crate::three_view::three_view(&g, r.d),
+                );
+                let s = ahv::study::geometry::summary(&g.mesh, Some(&g.flow_path));
+                r.json("data/geometry.json", &s)?;
+                r.results.geometry = Some(s);
+                Ok(())
+            },
+        );
+        r.stage(
+            "fig3",
+            "Fig. 3: viscous share of the drag",
+            self.drag
+                .command_line(v, &["--json", "--plot", "data/fig3_drag.svg"]),
+            |r| {
+                let rows = text(AeroBody::vehicle(r.d).and_then(|b| self.drag.run(&b)))?;
+                r.file(
+                    "data/fig3_drag.svg",
+                    figures::drag(&rows, self.drag.altitude),
+                );
+                r.json("data/fig3_aero.json", &rows)?;
+                r.results.drag = Some(rows);
+                Ok(())
+            },
+        );
+        r.stage(
+            "vtk",
+            "Surface Cp and heat flux (VTK)",
+            self.surface
+                .command_line(v, &["--json", "--vtk", "data/mesh_cp_heat.vtk"]),
+            |r| {
+                let body = text(AeroBody::vehicle(r.d))?;
+                let vtk = text(self.surface.surface_vtk(&body))?;
+                r.file("data/mesh_cp_heat.vtk", vtk);
+                let rows = text(self.surface.run(&body))?;
+                r.json("data/vtk_condition.json", &rows)
+            },
+        );
+        r.stage(
+            "fig4",
+            "Fig. 4: bending modes",
+            self.modes
+                .command_line(v, &["--json", "--plot", "data/fig4_modes.svg"]),
+            |r| {
+                let m = text(self.modes.run(r.d))?;
+                r.file("data/fig4_modes.svg", figures::modes(&m));
+                r.json("data/fig4_modes.json", &m)?;
+                r.results.modes = Some(m);
+                Ok(())
+            },
+        );
+        r.stage(
+            "fig6",
+            "Fig. 6: thrust coefficient",
+            self.engine
+                .command_line(v, &["--json", "--plot", "data/fig6_ct.svg"]),
+            |r| {
+                let lines = text(self.engine.thrust_map(r.d))?;
+                r.file(
+                    "data/fig6_ct.svg",
+                    figures::thrust(&lines, self.engine.mach, self.engine.altitude),
+                );
+                let point = text(self.engine.run(r.d))?;
+                r.json("data/fig6_engine.json", &point)?;
+                r.results.engine = Some((point, lines));
+                Ok(())
+            },
+        );
+        r.stage(
+            "fig7",
+            "Fig. 7: thrust response to a bending disturbance",
+            self.response.command_line(v) + " --json --plot data/fig7_response.svg",
+            |r| {
+                let cases = text(self.response.run(r.d))?;
+                r.file(
+                    "data/fig7_response.svg",
+                    figures::thrust_response(&cases, &self.response),
+                );
+                r.json("data/fig7_response.json", &cases)?;
+                r.results.response = Some(cases);
+                Ok(())
+            },
+        );
+        r.stage(
+            "divergence",
+            "Structural divergence against Mach",
+            self.divergence.command_line(v) + " --json",
+            |r| {
+                let out = text(self.divergence.run(r.d))?;
+                r.json("data/divergence.json", &out)?;
+                r.results.divergence = Some(out);
+                Ok(())
+            },
+        );
+        r.stage(
+            "validation",
+            "Fig. 9: validation against exact theory",
+            "ahv validate --json".into(),
+            |r| {
+                let rows = text(ahv::study::validation::pressure_laws())?;
+                r.json("data/validation.json", &rows)?;
+                r.results.validation = Some(rows);
+                Ok(())
+            },
+        );
+        r.stage(
+            "database",
+            "Table 3: coefficient database",
+            self.database.command_line(v, "data/db.csv") + " --json",
+            |r| {
+                let db = text(self.database.run(r.d, &()))?;
+                let sidecar = db.sidecar(v.unwrap_or("default"));
+                let sidecar_text = text(serde_json::to_string_pretty(&sidecar))? + "\n";
+                r.file("data/db.csv", dbio::to_csv(&db.rows));
+                #[cfg(feature = "arrow")]
+                r.file(
+                    "data/db.arrow",
+                    text(dbio::to_arrow(&db.rows, &sidecar_text))?,
+                );
+                r.file("data/db.holdout.csv", dbio::to_csv(&db.holdout));
+                r.file("data/db.json", sidecar_text);
+                r.results.database = Some(db);
+                Ok(())
+            },
+        );
+        r.stage(
+            "fit",
+            "Fitted formulas (eq. 39)",
+            cmd("fit --database data/db.csv --out data/fit.json --json"),
+            |r| {
+                let Some(db) = &r.results.database else {
+                    return Err("the database stage failed".into());
+                };
+                // Fit the file as written, so that `ahv fit` on it gives the same bits.
+                let read = |rows| dbio::read_csv("data/db.csv", &dbio::to_csv(rows));
+                let data = text(read(&db.rows))?;
+                let holdout = if db.holdout.is_empty() {
+                    Samples {
+                        inputs: vec![],
+                        outputs: vec![],
+                    }
+                } else {
+                    text(read(&db.holdout))?
+                };
+                let request = FitRequest {
+                    settings: self.fit,
+                    database: "data/db.csv".into(),
+                    altitude: db.altitude,
+                    structure_temperature: db.options.structure_temperature,
+                    vehicle_sha256: Some(db.vehicle_sha256.clone()),
+                };
+                let f = text(request.run(r.d, &data, &holdout))?;
+                r.json("data/fit.json", &f)?;
+                r.results.fit = Some(f);
+                Ok(())
+            },
+        );
+        r.stage(
+            "trim_map",
+            "Figs. 10–14: envelope and trim maps",
+            self.trim_map.command_line(v, "data/trim_map"),
+            |r| {
+                let map = text(self.trim_map.run(r.d))?;
+                r.file("data/trim_map/trim_map.csv", map.to_csv());
+                for (name, svg) in figures::trim_maps(&map) {
+                    r.file(&format!("data/trim_map/{name}"), svg);
+                }
+                r.file("data/trim_map/fig10_envelope.svg", figures::envelope(&map));
+                r.results.trim_map = Some(map);
+                Ok(())
+            },
+        );
+        r.stage(
+            "linearize",
+            "Open-loop poles and zeros at Mach 8, 25 km",
+            self.linear.command_line("linearize", v) + " --json",
+            |r| {
+                let l = text(self.linear.run(r.d))?;
+                r.json("data/linearize.json", &l)?;
+                r.results.linear = Some(l);
+                Ok(())
+            },
+        );
+        for (id, title, request, dir) in [
+            (
+                "fig15",
+                "Fig. 15: poles and zeros against altitude",
+                &self.fig15,
+                "data/fig15",
+            ),
+            (
+                "fig16",
+                "Fig. 16: poles and zeros against Mach",
+                &self.fig16,
+                "data/fig16",
+            ),
+        ] {
+            r.stage(id, title, request.command_line(v, dir) + " --json", |r| {
+                let pz = text(request.run(r.d))?;
+                r.file(&format!("{dir}/pole_zero.csv"), pz.to_csv());
+                r.file(&format!("{dir}/pole_zero.svg"), figures::pole_zero(&pz));
+                r.json(&format!("{dir}/pole_zero.json"), &pz)?;
+                if id == "fig15" {
+                    r.results.fig15 = Some(pz);
+                } else {
+                    r.results.fig16 = Some(pz);
+                }
+                Ok(())
+            });
+        }
+        r.stage(
+            "table4",
+            "Table 4: mode sensitivity",
+            self.linear.command_line("sensitivity", v) + " --json",
+            |r| match &r.results.linear {
+                // The design point's analysis is Table 4: the same trim, the same model.
+                Some(l) => {
+                    let s = l.sensitivity();
+                    r.json("data/table4_sensitivity.json", &s)
+                }
+                None => Err("the linearize stage failed".into()),
+            },
+        );
+        r.stage(
+            "table5",
+            "Table 5: mode sensitivity, first mode at 2 Hz",
+            self.table5.command_line("sensitivity", v) + " --json",
+            |r| {
+                let l = text(self.table5.run(r.d))?;
+                r.json("data/table5_sensitivity.json", &l.sensitivity())?;
+                r.results.table5 = Some(l);
+                Ok(())
+            },
+        );
+        progress.finish();
+        if r.stages.iter().all(|s| !s.ok) {
+            let first = r.stages[0].error.clone().unwrap_or_default();
+            return Err(EveryStageFailed(first));
+        }
+        let page = page::page(&r.results, &r.stages, &r.files, vehicle, toml);
+        Ok(Report {
+            page,
+            files: r.files,
+            stages: r.stages,
+            results: r.results,
+        })
+    }
+}
+
+/// No stage of a report ran; the first stage's error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EveryStageFailed(pub String);
+
+impl std::fmt::Display for EveryStageFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "every stage of the report failed; the first: {}", self.0)
+    }
+}
+
+impl std::error::Error for EveryStageFailed {}
+
+/// `ahv WORDS` with the vehicle flag where one was given.
+fn ahv_command(words: &str, vehicle: Option<&str>) -> String {
+    match vehicle {
+        Some(f) => format!("ahv {words} --vehicle {f}"),
+        None => format!("ahv {words}"),
+    }
+}

@@ -1,0 +1,542 @@
+//! The report page, section by section, from the typed results: every number on it is
+//! formatted from the result it came from.
+
+use std::fmt::Write as _;
+
+use ahv::study::Physics;
+use ahv::study::linear::LinearResult;
+
+use super::html::{esc, figure, missing, num, opt, table};
+use super::{Results, Stage};
+
+const STYLE: &str = "svg{max-width:100%;height:auto}body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}\
+h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;margin-top:2em}\
+.wide{overflow-x:auto}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}\
+th{background:#f3f3f3}caption{font-weight:bold;text-align:left;padding:4px 0}\
+figure{margin:1.5em 0}figcaption{font-size:0.9em;color:#444}code{font-size:0.85em;background:#f6f6f6}\
+.missing{color:#b00}.fail{color:#b00;font-weight:bold}";
+
+/// What the full physics of `p` is, in words.
+pub fn physics_words(p: &Physics) -> String {
+    match &p.source {
+        ahv::study::Source::Fitted { name, .. } => format!("fitted polynomial model {name}"),
+        _ => {
+            let o = &p.options;
+            let mut s = if o.viscous {
+                format!(
+                    "full coupled model — viscous (wall at the {} K structure), engine flow path from the mesh",
+                    o.structure_temperature
+                )
+            } else {
+                "full coupled model — inviscid, engine flow path from the mesh".to_string()
+            };
+            if let Some(hz) = p.first_mode_hz {
+                let _ = write!(s, ", first bending mode scaled to {hz} Hz");
+            }
+            if !p.engine_limits {
+                s.push_str(", engine operating limits lifted");
+            }
+            s
+        }
+    }
+}
+
+struct Page<'a> {
+    results: &'a Results,
+    stages: &'a [Stage],
+    files: &'a [(String, Vec<u8>)],
+    html: String,
+}
+
+impl Page<'_> {
+    fn command(&self, id: &str) -> String {
+        self.stages
+            .iter()
+            .find(|s| s.id == id)
+            .map_or_else(String::new, |s| s.command.clone())
+    }
+
+    fn svg(&self, path: &str) -> Option<&str> {
+        self.files
+            .iter()
+            .find(|(p, _)| p == path)
+            .and_then(|(_, b)| std::str::from_utf8(b).ok())
+    }
+
+    fn figure(&mut self, id: &str, stage: &str, caption: &str, path: &str, physics: &str) {
+        let f = figure(id, caption, self.svg(path), physics, &self.command(stage));
+        self.html.push_str(&f);
+    }
+
+    fn push(&mut self, s: &str) {
+        self.html.push_str(s);
+    }
+}
+
+/// Table 1: the vehicle file's parameters, section by section.
+fn inputs_table(toml_text: &str) -> String {
+    let Ok(t) = toml_text.parse::<toml::Table>() else {
+        return "<p class=\"missing\">the vehicle file did not parse</p>".into();
+    };
+    let mut rows = vec![];
+    for (section, v) in &t {
+        if let Some(inner) = v.as_table() {
+            for (k, x) in inner {
+                rows.push(vec![esc(section), esc(k), esc(&x.to_string())]);
+            }
+        } else {
+            rows.push(vec![String::new(), esc(section), esc(&v.to_string())]);
+        }
+    }
+    table(
+        "table1",
+        "Table 1: vehicle parameters (the vehicle file; lengths m, angles deg, SI)",
+        &["section", "parameter", "value"],
+        &rows,
+    )
+}
+
+fn sensitivity_table(id: &str, caption: &str, l: Option<&LinearResult>) -> String {
+    let Some(l) = l else {
+        return missing(id, caption);
+    };
+    let s = l.sensitivity();
+    let modes: Vec<_> = s.modes.iter().filter(|m| m.pole.im >= 0.0).collect();
+    let mut header = vec!["state".to_string()];
+    header.extend(modes.iter().map(|m| {
+        if m.pole.im == 0.0 {
+            format!("{} ({})", m.pole.kind, num(m.pole.re, 3))
+        } else {
+            format!(
+                "{} ({} ± {}i)",
+                m.pole.kind,
+                num(m.pole.re, 3),
+                num(m.pole.im, 3)
+            )
+        }
+    }));
+    let rows: Vec<Vec<String>> = s
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let mut r = vec![esc(name)];
+            r.extend(modes.iter().map(|m| num(m.participation[i], 4)));
+            r
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    table(id, caption, &h, &rows)
+}
+
+/// The whole page.
+pub fn page(
+    results: &Results,
+    stages: &[Stage],
+    files: &[(String, Vec<u8>)],
+    vehicle: Option<&str>,
+    toml_text: &str,
+) -> String {
+    let name = vehicle.unwrap_or("the default vehicle");
+    let mut p = Page {
+        results,
+        stages,
+        files,
+        html: format!(
+            "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>ahv report: {0}</title>\
+             <style>{STYLE}</style></head><body><h1>ahv report: {0}</h1>\
+             <p>Control-oriented multi-field model of an air-breathing hypersonic vehicle — every figure and \
+             table of the paper, computed by <code>ahv {1}</code> for this vehicle. Angles in degrees on the page, \
+             SI elsewhere; the data behind every figure are in <code>data/</code>.</p>",
+            esc(name),
+            env!("CARGO_PKG_VERSION")
+        ),
+    };
+    let failed: Vec<&Stage> = stages.iter().filter(|o| !o.ok).collect();
+    if !failed.is_empty() {
+        p.push("<p class=\"fail\">Stages that failed:</p><ul>");
+        for o in failed {
+            let li = format!(
+                "<li>{}: {}</li>",
+                esc(o.title),
+                esc(o.error.as_deref().unwrap_or(""))
+            );
+            p.push(&li);
+        }
+        p.push("</ul>");
+    }
+    let full = physics_words(&Physics::default());
+    vehicle_section(&mut p, toml_text);
+    aero_section(&mut p);
+    structure_section(&mut p);
+    database_section(&mut p);
+    trim_section(&mut p, &full);
+    dynamics_section(&mut p, &full);
+    timing_section(&mut p);
+    p.push("</body></html>\n");
+    p.html
+}
+
+fn vehicle_section(p: &mut Page<'_>, toml_text: &str) {
+    p.push("<h2 id=\"vehicle\">Vehicle</h2>");
+    p.push(&inputs_table(toml_text));
+    p.figure(
+        "three-view",
+        "three_view",
+        "Three-view of the generated vehicle",
+        "data/three_view.svg",
+        "geometry only",
+    );
+    if let Some(g) = &p.results.geometry {
+        let rows = vec![vec![
+            g.panels.to_string(),
+            g.closed.to_string(),
+            num(g.total_area_m2, 2),
+            num(g.planform_area_m2, 2),
+            num(g.volume_m3, 2),
+        ]];
+        let t = table(
+            "mesh",
+            "Surface mesh",
+            &[
+                "panels",
+                "closed",
+                "area (m²)",
+                "planform (m²)",
+                "volume (m³)",
+            ],
+            &rows,
+        );
+        p.push(&t);
+    }
+}
+
+fn aero_section(p: &mut Page<'_>) {
+    p.push("<h2 id=\"aero\">Aerodynamics and heating</h2>");
+    p.figure(
+        "fig3",
+        "fig3",
+        "Fig. 3: inviscid and total drag against α at Mach 8, 25 km (skin friction with the vehicle's wall model)",
+        "data/fig3_drag.svg",
+        "panel aerodynamics with skin friction, radiative-equilibrium wall ([thermal])",
+    );
+    if let Some(rows) = &p.results.drag {
+        let rows: Vec<Vec<String>> = rows
+            .iter()
+            .map(|r| {
+                vec![
+                    num(r.alpha.to_degrees(), 1),
+                    num(r.cl, 4),
+                    num(r.cd, 5),
+                    num(r.cm, 5),
+                    num(r.lift_to_drag, 2),
+                    num(r.viscous_share, 3),
+                ]
+            })
+            .collect();
+        let t = table(
+            "fig3-data",
+            "Coefficients at Mach 8, 25 km",
+            &["α (deg)", "C_L", "C_D", "C_m", "L/D", "viscous share"],
+            &rows,
+        );
+        p.push(&t);
+    }
+    let vtk = format!(
+        "<p>Surface Cp, wall temperature and heat flux at Mach 8, α = 3.5°: <a href=\"data/mesh_cp_heat.vtk\">data/mesh_cp_heat.vtk</a> (ParaView). <code>{}</code></p>",
+        esc(&p.command("vtk"))
+    );
+    p.push(&vtk);
+    if let Some(v) = &p.results.validation {
+        let rows: Vec<Vec<String>> = v
+            .iter()
+            .map(|r| {
+                vec![
+                    esc(r.body),
+                    esc(r.method),
+                    num(r.mach, 0),
+                    num(r.angle.to_degrees(), 0),
+                    num(r.cp, 5),
+                    num(r.exact_cp, 5),
+                    num(r.error_percent, 2),
+                ]
+            })
+            .collect();
+        let t = table(
+            "fig9",
+            "Fig. 9 (in place of the paper's CFD): surface-pressure laws against exact theory — wedges against the oblique shock, cones against Taylor–Maccoll",
+            &[
+                "body",
+                "law",
+                "Mach",
+                "angle (deg)",
+                "Cp",
+                "exact Cp",
+                "error %",
+            ],
+            &rows,
+        );
+        p.push(&t);
+    }
+}
+
+fn structure_section(p: &mut Page<'_>) {
+    p.push("<h2 id=\"structure\">Structure and propulsion</h2>");
+    p.figure(
+        "fig4",
+        "fig4",
+        "Fig. 4: free–free bending modes of the fuselage",
+        "data/fig4_modes.svg",
+        "geometry and structure only",
+    );
+    p.figure(
+        "fig6",
+        "fig6",
+        "Fig. 6: thrust coefficient against α for several fuel equivalence ratios, Mach 8, 25 km",
+        "data/fig6_ct.svg",
+        "the scramjet alone, flow path from the mesh",
+    );
+    p.figure(
+        "fig7",
+        "fig7",
+        "Fig. 7: C_T after a bending disturbance, rigid states frozen, at Mach 6 and 7, cold and hot structure",
+        "data/fig7_response.svg",
+        "rigid states frozen, so inviscid by construction (friction enters no remaining equation)",
+    );
+    if let Some(d) = &p.results.divergence {
+        let mach = d.divergence_mach.map_or_else(
+            || "none in the sweep: every flexible pole is stable".to_string(),
+            |m| format!("Mach {m}"),
+        );
+        let s = format!(
+            "<p id=\"divergence\">Structural divergence Mach at {} km: <b>{}</b>. <code>{}</code></p>",
+            d.altitude_m / 1000.0,
+            esc(&mach),
+            esc(&p.command("divergence"))
+        );
+        p.push(&s);
+    }
+}
+
+fn database_section(p: &mut Page<'_>) {
+    p.push("<h2 id=\"database\">Coefficient database and fitted model</h2>");
+    if let Some(db) = &p.results.database {
+        let g = &db.grid;
+        let axis = |v: &[f64], deg: bool| {
+            v.iter()
+                .map(|&x| num(if deg { x.to_degrees() } else { x }, 2))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let rows = vec![
+            vec!["α (deg)".into(), axis(&g.alpha, true)],
+            vec!["Ma".into(), axis(&g.mach, false)],
+            vec!["δe (deg)".into(), axis(&g.elevator, true)],
+            vec!["δT".into(), axis(&g.fer, false)],
+            vec!["η".into(), axis(&g.eta, false)],
+            vec!["η̇ (1/s)".into(), axis(&g.eta_dot, false)],
+        ];
+        let t = table(
+            "table3",
+            &format!(
+                "Table 3's coefficients over a grid around the Mach 8 trim, so that the fitted model flies where the vehicle cruises ({} rows at {} m, full physics; data/db.csv, data/db.arrow; Table 3's own grid: ahv database --grid table3)",
+                db.rows.len(),
+                db.altitude
+            ),
+            &["variable", "values"],
+            &rows,
+        );
+        p.push(&t);
+    }
+    if let Some(f) = &p.results.fit {
+        let rows: Vec<Vec<String>> = f
+            .quality
+            .iter()
+            .map(|c| {
+                vec![
+                    esc(&c.coefficient),
+                    c.terms.to_string(),
+                    num(c.re_fit_percent, 3),
+                    num(c.re_cv_percent, 3),
+                    opt(c.re_holdout_percent, 3),
+                    num(c.paper_re_percent, 2),
+                ]
+            })
+            .collect();
+        let t = table(
+            "fit",
+            "Fitted polynomials: relative error RE (eq. 39) on the grid, by cross-validation and on held-out points, against the paper's",
+            &[
+                "coefficient",
+                "terms",
+                "RE grid %",
+                "RE cv %",
+                "RE held-out %",
+                "paper %",
+            ],
+            &rows,
+        );
+        p.push(&t);
+        let mut s = String::from("<div id=\"formulas\"><p>Normalised inputs:</p><ul>");
+        for v in &f.variables {
+            let _ = write!(
+                s,
+                "<li><code>{} = ({} − {})/{}</code> [{}]</li>",
+                esc(&v.symbol),
+                esc(&v.name),
+                num(v.offset, 6),
+                num(v.scale, 6),
+                esc(&v.unit)
+            );
+        }
+        s.push_str("</ul>");
+        for q in &f.quality {
+            let _ = write!(s, "<p><code>{}</code></p>", esc(&q.formula));
+        }
+        s.push_str("</div>");
+        p.push(&s);
+    }
+}
+
+fn trim_section(p: &mut Page<'_>, physics: &str) {
+    p.push("<h2 id=\"trim\">Engine envelope and cruise trim</h2>");
+    for (id, file, caption) in [
+        (
+            "fig10",
+            "data/trim_map/fig10_envelope.svg",
+            "Fig. 10: scramjet-powered envelope",
+        ),
+        (
+            "fig11",
+            "data/trim_map/fig11_alpha.svg",
+            "Fig. 11: trim angle of attack",
+        ),
+        (
+            "fig12",
+            "data/trim_map/fig12_elevator.svg",
+            "Fig. 12: trim elevator deflection",
+        ),
+        (
+            "fig13",
+            "data/trim_map/fig13_fer.svg",
+            "Fig. 13: trim fuel equivalence ratio",
+        ),
+        (
+            "fig14",
+            "data/trim_map/fig14_lift_to_drag.svg",
+            "Fig. 14: lift-to-drag ratio at trim",
+        ),
+    ] {
+        p.figure(id, "trim_map", caption, file, physics);
+    }
+}
+
+fn dynamics_section(p: &mut Page<'_>, physics: &str) {
+    p.push("<h2 id=\"dynamics\">Dynamic analysis</h2>");
+    if let Some(l) = &p.results.linear {
+        let rows: Vec<Vec<String>> = l
+            .poles
+            .iter()
+            .map(|p| {
+                vec![
+                    num(p.re, 4),
+                    num(p.im, 4),
+                    num(p.frequency_rad_s, 4),
+                    num(p.damping, 4),
+                    esc(p.kind),
+                ]
+            })
+            .collect();
+        let t = table(
+            "poles",
+            "Open-loop poles at the Mach 8, 25 km trim (paper: −0.87 ± 19.59i, −1.8381, 1.8124, −4.45e-4, −1.2e-5 ± 0.0376i)",
+            &["Re (1/s)", "Im (rad/s)", "ω (rad/s)", "ζ", "mode"],
+            &rows,
+        );
+        p.push(&t);
+        let zeros: Vec<Vec<String>> = l
+            .zeros
+            .elevator_to_gamma
+            .iter()
+            .map(|z| vec![num(z.re, 4), num(z.im, 4), z.right_half_plane.to_string()])
+            .collect();
+        let t = table(
+            "zeros",
+            "Transmission zeros from δe to γ (the paper: a right-half-plane zero, value not given)",
+            &["Re (1/s)", "Im (rad/s)", "right half plane"],
+            &zeros,
+        );
+        p.push(&t);
+        p.push(
+            "<p id=\"pole-differences\">Why the default vehicle's poles differ from the paper's. \
+             <b>Aeroelastic damping</b>: ζ = 0.02 is the vehicle file's structural damping \
+             (Bolender–Doman's value); the paper's −0.87 at 19.6 rad/s is ζ ≈ 0.044, not \
+             stated (set <code>structure.damping = 0.042</code> for its pole). \
+             <b>Short period</b>: 13–19 % smaller; its square scales with \
+             M<sub>α</sub>/I<sub>yy</sub>, and I<sub>yy</sub> comes from the same uniform mass \
+             distribution as the beam (mL²/12) while the paper's mass, c.g. and inertia are not \
+             published. <b>Altitude mode</b>: a slow divergence here (time to double about 17 \
+             min) where the paper's is stable: the engine's thrust and its external nozzle's \
+             lift scale with the freestream pressure differently from the airframe's lift. \
+             <b>Phugoid</b>: nearly undamped in both.</p>",
+        );
+    }
+    let lifted = p
+        .results
+        .fig15
+        .as_ref()
+        .map_or_else(|| physics.to_string(), |pz| physics_words(&pz.physics));
+    p.figure(
+        "fig15",
+        "fig15",
+        "Fig. 15: rigid-body poles (×) and δe → γ zeros (○) at Mach 8 against altitude",
+        "data/fig15/pole_zero.svg",
+        &lifted,
+    );
+    p.figure(
+        "fig16",
+        "fig16",
+        "Fig. 16: rigid-body poles (×) and δe → γ zeros (○) at 25 km against Mach",
+        "data/fig16/pole_zero.svg",
+        physics,
+    );
+    let t4 = sensitivity_table(
+        "table4",
+        "Table 4: mode sensitivity (participation factors) at Mach 8, 25 km (paper, states V, α, Q, γ, η, η̇: short period α 0.50, Q 0.50, η ≤ 0.0008; phugoid V 0.50, γ 0.50; aeroelastic η 0.50, η̇ 0.50)",
+        p.results.linear.as_ref(),
+    );
+    p.push(&t4);
+    let t5 = sensitivity_table(
+        "table5",
+        "Table 5: mode sensitivity with the first bending mode at 2 Hz (paper: α, Q, η, η̇ about 0.25 each in both the short period and the aeroelastic mode — not reproduced here, where they stay apart)",
+        p.results.table5.as_ref(),
+    );
+    p.push(&t5);
+}
+
+fn timing_section(p: &mut Page<'_>) {
+    let rows: Vec<Vec<String>> = p
+        .stages
+        .iter()
+        .map(|o| {
+            vec![
+                esc(o.title),
+                format!("{:.2}", o.seconds),
+                if o.ok {
+                    "ok".into()
+                } else {
+                    "<span class=\"fail\">failed</span>".into()
+                },
+            ]
+        })
+        .collect();
+    let total: f64 = p.stages.iter().map(|o| o.seconds).sum();
+    p.push("<h2 id=\"timing-section\">Timing</h2>");
+    let t = table(
+        "timing",
+        &format!("Stages and their wall-clock seconds (total {total:.2} s)"),
+        &["stage", "seconds", "status"],
+        &rows,
+    );
+    p.push(&t);
+}
