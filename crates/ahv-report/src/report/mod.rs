@@ -5,6 +5,8 @@
 mod html;
 pub mod page;
 
+pub use html::{num, opt};
+
 use std::time::Instant;
 
 use ahv::description::Description;

@@ -1,0 +1,166 @@
+//! The report page against the typed results it was built from: every number in its
+//! tables is the result's value as the page formats it, every figure carries its stage's
+//! command, and one quick plan runs on the default vehicle without a failed stage.
+
+use ahv::description::{DEFAULT_TOML, Description};
+use ahv_report::report::{Plan, Report, num, opt};
+
+fn cells(dom: &tl::VDom<'_>, id: &str) -> Vec<Vec<String>> {
+    let p = dom.parser();
+    let table = dom
+        .get_element_by_id(id)
+        .unwrap_or_else(|| panic!("table {id} missing"))
+        .get(p)
+        .and_then(|n| n.as_tag())
+        .unwrap_or_else(|| panic!("{id} is not a tag"));
+    table
+        .query_selector(p, "tr")
+        .into_iter()
+        .flatten()
+        .filter_map(|tr| {
+            let tr = tr.get(p)?.as_tag()?;
+            let row: Vec<String> = tr
+                .query_selector(p, "td")
+                .into_iter()
+                .flatten()
+                .filter_map(|td| Some(td.get(p)?.inner_text(p).into_owned()))
+                .collect();
+            (!row.is_empty()).then_some(row)
+        })
+        .collect()
+}
+
+fn report() -> Report {
+    let d = Description::default_vehicle();
+    Plan::quick()
+        .run(&d, None, DEFAULT_TOML, &())
+        .expect("the quick plan runs")
+}
+
+#[test]
+fn every_number_on_the_page_is_its_typed_result() {
+    let r = report();
+    for s in &r.stages {
+        assert!(s.ok, "stage {} failed: {:?}", s.id, s.error);
+    }
+    let dom = tl::parse(&r.page, tl::ParserOptions::default()).unwrap();
+    let res = &r.results;
+
+    let l = res.linear.as_ref().unwrap();
+    let poles = cells(&dom, "poles");
+    assert_eq!(poles.len(), l.poles.len());
+    for (row, p) in poles.iter().zip(&l.poles) {
+        assert_eq!(
+            row,
+            &[
+                num(p.re, 4),
+                num(p.im, 4),
+                num(p.frequency_rad_s, 4),
+                num(p.damping, 4),
+                p.kind.to_string()
+            ]
+        );
+    }
+    let zeros = cells(&dom, "zeros");
+    assert_eq!(zeros.len(), l.zeros.elevator_to_gamma.len());
+    for (row, z) in zeros.iter().zip(&l.zeros.elevator_to_gamma) {
+        assert_eq!(row[..2], [num(z.re, 4), num(z.im, 4)]);
+    }
+    for (id, lin) in [("table4", l), ("table5", res.table5.as_ref().unwrap())] {
+        let s = lin.sensitivity();
+        let modes: Vec<_> = s.modes.iter().filter(|m| m.pole.im >= 0.0).collect();
+        let rows = cells(&dom, id);
+        assert_eq!(rows.len(), s.states.len(), "{id}");
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(row[0], s.states[i], "{id}");
+            for (k, m) in modes.iter().enumerate() {
+                assert_eq!(row[1 + k], num(m.participation[i], 4), "{id} row {i}");
+            }
+        }
+    }
+
+    let drag = res.drag.as_ref().unwrap();
+    let rows = cells(&dom, "fig3-data");
+    assert_eq!(rows.len(), drag.len());
+    for (row, a) in rows.iter().zip(drag) {
+        assert_eq!(
+            row,
+            &[
+                num(a.alpha.to_degrees(), 1),
+                num(a.cl, 4),
+                num(a.cd, 5),
+                num(a.cm, 5),
+                num(a.lift_to_drag, 2),
+                num(a.viscous_share, 3)
+            ]
+        );
+    }
+    let v = res.validation.as_ref().unwrap();
+    let rows = cells(&dom, "fig9");
+    assert_eq!(rows.len(), v.len());
+    for (row, c) in rows.iter().zip(v) {
+        assert_eq!(
+            row[4..],
+            [num(c.cp, 5), num(c.exact_cp, 5), num(c.error_percent, 2)]
+        );
+    }
+    let f = res.fit.as_ref().unwrap();
+    let rows = cells(&dom, "fit");
+    assert_eq!(rows.len(), 5);
+    for (row, q) in rows.iter().zip(&f.quality) {
+        assert_eq!(
+            row,
+            &[
+                q.coefficient.clone(),
+                q.terms.to_string(),
+                num(q.re_fit_percent, 3),
+                num(q.re_cv_percent, 3),
+                opt(q.re_holdout_percent, 3),
+                num(q.paper_re_percent, 2)
+            ]
+        );
+    }
+    let g = res.geometry.as_ref().unwrap();
+    assert_eq!(
+        cells(&dom, "mesh"),
+        [[
+            g.panels.to_string(),
+            g.closed.to_string(),
+            num(g.total_area_m2, 2),
+            num(g.planform_area_m2, 2),
+            num(g.volume_m3, 2)
+        ]]
+    );
+    let db = res.database.as_ref().unwrap();
+    let rows = cells(&dom, "table3");
+    let machs: Vec<String> = db.grid.mach.iter().map(|&m| num(m, 2)).collect();
+    assert_eq!(rows[1][1], machs.join(", "));
+    assert_eq!(cells(&dom, "timing").len(), r.stages.len());
+
+    // Every figure carries its stage's command line and an inline SVG.
+    for (id, stage) in [
+        ("three-view", "three_view"),
+        ("fig3", "fig3"),
+        ("fig4", "fig4"),
+        ("fig6", "fig6"),
+        ("fig7", "fig7"),
+        ("fig10", "trim_map"),
+        ("fig14", "trim_map"),
+        ("fig15", "fig15"),
+        ("fig16", "fig16"),
+    ] {
+        let p = dom.parser();
+        let fig = dom
+            .get_element_by_id(id)
+            .unwrap_or_else(|| panic!("figure {id} missing"))
+            .get(p)
+            .unwrap()
+            .inner_html(p);
+        let command = &r.stages.iter().find(|s| s.id == stage).unwrap().command;
+        assert!(fig.contains("<svg"), "{id}: no SVG");
+        assert!(
+            fig.contains(&format!("<code>{command}</code>")),
+            "{id}: command {command} missing"
+        );
+    }
+}
