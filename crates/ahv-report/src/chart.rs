@@ -15,6 +15,8 @@ const LEFT: f64 = 70.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 55.0;
+/// Width of the legend column, right of the plot: a legend never covers a curve.
+const LEGEND: f64 = 200.0;
 
 /// A point marker; a series with a marker is drawn as points, not a line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +32,8 @@ pub enum Marker {
 pub struct Series {
     /// Draw points with this marker instead of a line.
     pub marker: Option<Marker>,
+    /// Palette index of its colour; the series' position when `None`.
+    pub colour: Option<usize>,
     /// Legend entry.
     pub name: String,
     /// Points (x, y).
@@ -98,12 +102,20 @@ impl LineChart {
         let pad = 0.05 * (y1 - y0).max(1e-12);
         let (y0, y1) = (y0 - pad, y1 + pad);
         let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+        // Markers keep clear of the frame.
+        let xpad = if self.series.iter().any(|s| s.marker.is_some()) {
+            0.05 * (x1 - x0)
+        } else {
+            0.0
+        };
+        let (x0, x1) = (x0 - xpad, x1 + xpad);
         let (pw, ph) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+        let width = WIDTH + LEGEND;
         let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
         let sy = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * ph;
         let mut doc = Document::new()
-            .set("viewBox", (0, 0, WIDTH, HEIGHT))
-            .set("width", WIDTH)
+            .set("viewBox", (0, 0, width, HEIGHT))
+            .set("width", width)
             .set("height", HEIGHT)
             .set("font-family", "sans-serif")
             .set("font-size", 12)
@@ -153,8 +165,13 @@ impl LineChart {
             doc = doc.add(label(LEFT - 6.0, sy(t) + 4.0, &format_tick(t), "end"));
         }
         doc = doc.add(grid);
-        for (k, s) in self.series.iter().enumerate() {
-            let colour = PALETTE[k % PALETTE.len()];
+        // A series with no point to draw gets no legend entry either.
+        let drawn = self
+            .series
+            .iter()
+            .filter(|s| s.points.iter().any(|p| p.0.is_finite() && p.1.is_finite()));
+        for (k, s) in drawn.enumerate() {
+            let colour = PALETTE[s.colour.unwrap_or(k) % PALETTE.len()];
             let mut data = Data::new();
             for (j, &(x, y)) in s
                 .points
@@ -218,16 +235,16 @@ impl LineChart {
             doc = doc
                 .add(
                     Line::new()
-                        .set("x1", LEFT + 12.0)
-                        .set("x2", LEFT + 32.0)
-                        .set("y1", TOP + 16.0 + 16.0 * k as f64)
-                        .set("y2", TOP + 16.0 + 16.0 * k as f64)
+                        .set("x1", WIDTH + 4.0)
+                        .set("x2", WIDTH + 24.0)
+                        .set("y1", TOP + 6.0 + 16.0 * k as f64)
+                        .set("y2", TOP + 6.0 + 16.0 * k as f64)
                         .set("stroke", colour)
                         .set("stroke-width", 2),
                 )
                 .add(label(
-                    LEFT + 38.0,
-                    TOP + 20.0 + 16.0 * k as f64,
+                    WIDTH + 30.0,
+                    TOP + 10.0 + 16.0 * k as f64,
                     &s.name,
                     "start",
                 ));
@@ -266,11 +283,13 @@ mod tests {
             series: vec![
                 Series {
                     marker: None,
+                    colour: None,
                     name: "a".into(),
                     points: vec![(0.0, 1.0), (1.0, 2.0)],
                 },
                 Series {
                     marker: None,
+                    colour: None,
                     name: "b".into(),
                     points: vec![(0.0, 2.0), (1.0, f64::NAN)],
                 },

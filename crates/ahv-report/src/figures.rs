@@ -32,6 +32,7 @@ pub fn trim_maps(map: &TrimMap) -> Vec<(&'static str, String)> {
                 .iter()
                 .map(|&h| Series {
                     marker: None,
+                    colour: None,
                     name: format!("{:.0} km", h / 1000.0),
                     points: map
                         .cells
@@ -57,6 +58,7 @@ pub fn envelope(map: &TrimMap) -> String {
     let edges = map.envelope();
     let edge = |name: &str, f: fn(&ahv::study::trim::EnvelopeEdge) -> f64| Series {
         marker: None,
+        colour: None,
         name: name.into(),
         points: edges.iter().map(|e| (e.mach, f(e) / 1000.0)).collect(),
     };
@@ -73,20 +75,40 @@ pub fn envelope(map: &TrimMap) -> String {
 }
 
 /// Figs. 15–16: the rigid-body poles (×) and δe → γ zeros (○) near the origin (the
-/// aeroelastic pair lies an order of magnitude out, in the data).
+/// aeroelastic pair lies an order of magnitude out, in the data), one colour per point of
+/// the sweep, keyed to its altitude or Mach number.
 pub fn pole_zero(pz: &PoleZero) -> String {
-    let near = |r: &&ahv::study::linear::PoleZeroRow| r.name != "aeroelastic" && r.re.abs() < 50.0;
-    let series = |kind: &str, marker| Series {
-        marker: Some(marker),
-        name: format!("{kind}s"),
-        points: pz
-            .rows
-            .iter()
-            .filter(near)
-            .filter(|r| r.kind == kind)
-            .map(|r| (r.re, r.im))
-            .collect(),
-    };
+    let mut series = vec![];
+    for (k, p) in pz.points.iter().enumerate() {
+        let key = match pz.swept {
+            Swept::Altitude => format!("{} km", p.altitude / 1000.0),
+            Swept::Mach => format!("Mach {}", p.mach),
+        };
+        let near = |re: f64| re.abs() < 50.0;
+        series.push(Series {
+            marker: Some(Marker::Cross),
+            colour: Some(k),
+            name: format!("poles, {key}"),
+            points: p
+                .poles
+                .iter()
+                .filter(|q| q.kind != "aeroelastic" && near(q.re))
+                .map(|q| (q.re, q.im))
+                .collect(),
+        });
+        series.push(Series {
+            marker: Some(Marker::Circle),
+            colour: Some(k),
+            name: format!("zeros, {key}"),
+            points: p
+                .zeros
+                .elevator_to_gamma
+                .iter()
+                .filter(|z| near(z.re))
+                .map(|z| (z.re, z.im))
+                .collect(),
+        });
+    }
     let (first, last) = (pz.points.first(), pz.points.last());
     let title = match (pz.swept, first, last) {
         (Swept::Altitude, Some(a), Some(b)) => format!(
@@ -107,10 +129,79 @@ pub fn pole_zero(pz: &PoleZero) -> String {
         title,
         x_label: "real part (1/s)".into(),
         y_label: "imaginary part (rad/s)".into(),
-        series: vec![
-            series("pole", Marker::Cross),
-            series("zero", Marker::Circle),
-        ],
+        series,
+    }
+    .to_svg()
+}
+
+/// Bode diagrams of the open-loop channels: magnitude and phase against log₁₀ ω, one line
+/// per channel; the bending mode shows as the resonance near its frequency.
+pub fn bode(curves: &[ahv::study::open_loop::Bode]) -> (String, String) {
+    let chart = |title: &str, y_label: &str, f: fn(&ahv::study::open_loop::Bode) -> &[f64]| {
+        LineChart {
+            title: title.into(),
+            x_label: "log₁₀ ω (ω in rad/s)".into(),
+            y_label: y_label.into(),
+            series: curves
+                .iter()
+                .map(|c| Series {
+                    marker: None,
+                    colour: None,
+                    name: format!("{} → {}", c.input, c.output),
+                    points: c
+                        .omega_rad_s
+                        .iter()
+                        .map(|w| w.log10())
+                        .zip(f(c).iter().copied())
+                        .collect(),
+                })
+                .collect(),
+        }
+        .to_svg()
+    };
+    (
+        chart(
+            "Open-loop frequency response: magnitude",
+            "|G(jω)| (dB)",
+            |c| &c.magnitude_db,
+        ),
+        chart(
+            "Open-loop frequency response: phase",
+            "∠G(jω) (deg)",
+            |c| &c.phase_deg,
+        ),
+    )
+}
+
+/// An open-loop time response of the linear model: α, γ and θ in degrees, Q in deg/s.
+pub fn open_loop_response(r: &ahv::study::open_loop::Response) -> String {
+    let pick = |name: &str, label: &str| {
+        let i = r.outputs.iter().position(|o| *o == name)?;
+        Some(Series {
+            marker: None,
+            colour: None,
+            name: label.into(),
+            points: r
+                .time_s
+                .iter()
+                .zip(&r.values)
+                .map(|(&t, y)| (t, y[i].to_degrees()))
+                .collect(),
+        })
+    };
+    LineChart {
+        title: format!("Open-loop response of the linear model: {}", r.name),
+        x_label: "time (s)".into(),
+        y_label: "change from trim (deg, deg/s)".into(),
+        series: [
+            pick("alpha_rad", "Δα (deg)"),
+            pick("gamma_rad", "Δγ (deg)"),
+            pick("theta_rad", "Δθ (deg)"),
+            pick("Q_rad_s", "ΔQ (deg/s)"),
+        ]
+        .into_iter()
+        .flatten()
+        .collect(),
     }
     .to_svg()
 }
@@ -135,6 +226,7 @@ pub fn response(sim: &ahv::study::simulate::Simulation, mach: f64, altitude: f64
     };
     let line = |name: &str, points| Series {
         marker: None,
+        colour: None,
         name: name.into(),
         points,
     };
@@ -175,11 +267,13 @@ pub fn drag(rows: &[ahv::study::aero::AeroRow], altitude: f64) -> String {
         let tag = format!("M {mach}, δe {}°", e.to_degrees());
         series.push(Series {
             marker: None,
+            colour: None,
             name: format!("C_D inviscid, {tag}"),
             points: pick(|r| r.cd_inviscid),
         });
         series.push(Series {
             marker: None,
+            colour: None,
             name: format!("C_D total, {tag}"),
             points: pick(|r| r.cd),
         });
@@ -210,6 +304,7 @@ pub fn thrust(lines: &[ahv::study::engine::ThrustLine], mach: f64, altitude: f64
             .iter()
             .map(|l| Series {
                 marker: None,
+                colour: None,
                 name: format!("δT = {}", l.fer),
                 points: l.points.iter().map(|&(a, c)| (a.to_degrees(), c)).collect(),
             })
@@ -229,6 +324,7 @@ pub fn modes(m: &ahv::study::structure::Modes) -> String {
             .iter()
             .map(|r| Series {
                 marker: None,
+                colour: None,
                 name: format!("mode {} ({:.2} rad/s)", r.mode, r.omega_rad_s),
                 points: r.shape.clone(),
             })
@@ -255,6 +351,7 @@ pub fn thrust_response(
             .iter()
             .map(|c| Series {
                 marker: None,
+                colour: None,
                 name: format!("Mach {}, {} K", c.mach, c.temperature),
                 points: c
                     .time_s
@@ -266,4 +363,16 @@ pub fn thrust_response(
             .collect(),
     }
     .to_svg()
+}
+
+/// Every open-loop figure as `(file name, SVG)`: Bode magnitude and phase, and one chart
+/// per time response.
+pub fn open_loop(o: &ahv::study::open_loop::OpenLoop) -> Vec<(&'static str, String)> {
+    let (mag, phase) = bode(&o.bode);
+    let mut files = vec![("bode_magnitude.svg", mag), ("bode_phase.svg", phase)];
+    let names = ["step_elevator.svg", "doublet_elevator.svg", "step_fer.svg"];
+    for (name, r) in names.into_iter().zip(&o.responses) {
+        files.push((name, open_loop_response(r)));
+    }
+    files
 }

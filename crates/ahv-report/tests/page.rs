@@ -50,16 +50,42 @@ fn every_number_on_the_page_is_its_typed_result() {
     let poles = cells(&dom, "poles");
     assert_eq!(poles.len(), l.poles.len());
     for (row, p) in poles.iter().zip(&l.poles) {
+        let zeta = if p.im == 0.0 {
+            "–".to_string()
+        } else {
+            num(p.damping, 4)
+        };
         assert_eq!(
-            row,
-            &[
+            row[..5],
+            [
                 num(p.re, 4),
                 num(p.im, 4),
                 num(p.frequency_rad_s, 4),
-                num(p.damping, 4),
+                zeta,
                 p.kind.to_string()
             ]
         );
+    }
+    let o = res.open_loop.as_ref().unwrap();
+    let dp = cells(&dom, "design-point");
+    assert_eq!(
+        dp[2],
+        ["V (m/s)".to_string(), num(o.design_point.speed_m_s, 2)]
+    );
+    assert_eq!(dp[4][1], num(l.trim.alpha.to_degrees(), 4));
+    assert_eq!(dp[8][1], num(o.design_point.lift_to_drag, 3));
+    let margins = cells(&dom, "margins");
+    assert_eq!(margins.len(), o.design_point.margins.len());
+    for (row, m) in margins.iter().zip(&o.design_point.margins) {
+        assert_eq!(
+            row[1..4],
+            [num(m.value, 4), num(m.limit, 4), num(m.margin, 4)]
+        );
+    }
+    let tfs = cells(&dom, "transfer-functions");
+    assert_eq!(tfs.len(), o.transfer_functions.len());
+    for (row, tf) in tfs.iter().zip(&o.transfer_functions) {
+        assert_eq!(row[1], num(tf.gain, 4));
     }
     let zeros = cells(&dom, "zeros");
     assert_eq!(zeros.len(), l.zeros.elevator_to_gamma.len());
@@ -148,6 +174,8 @@ fn every_number_on_the_page_is_its_typed_result() {
         ("fig14", "trim_map"),
         ("fig15", "fig15"),
         ("fig16", "fig16"),
+        ("bode-magnitude", "linearize"),
+        ("step-elevator", "linearize"),
     ] {
         let p = dom.parser();
         let fig = dom

@@ -195,6 +195,11 @@ impl Engine {
         }
     }
 
+    /// The dynamic-pressure range the engine operates in (Pa).
+    pub fn dynamic_pressure_range(&self) -> (f64, f64) {
+        self.q_range
+    }
+
     /// The same engine with its operating limits (dynamic pressure, minimum mass flow)
     /// lifted: the physics stays valid outside the envelope, and a coefficient database
     /// records there what the engine would give, flagged by the caller.

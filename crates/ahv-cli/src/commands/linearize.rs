@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use ahv::io::state_space;
 use ahv::study::Physics;
 use ahv::study::linear::{LinearRequest, LinearResult, PoleZeroRequest, Swept};
+use ahv::study::open_loop::OpenLoopRequest;
 use ahv::vehicle::Options;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
@@ -73,6 +74,10 @@ pub struct LinearizeArgs {
     /// Write to this file instead of stdout
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Also write the open-loop study to this folder: margins, transfer functions, limits
+    /// of feedback (open_loop.json), Bode diagrams and step and doublet responses (SVG)
+    #[arg(long, value_name = "DIR")]
+    figures: Option<PathBuf>,
     /// Print JSON (the same as --format json)
     #[arg(long)]
     json: bool,
@@ -212,7 +217,27 @@ fn text(j: &LinearResult) -> String {
 
 /// Runs `ahv linearize`.
 pub fn run(args: &LinearizeArgs) -> anyhow::Result<()> {
-    let j = analysis_at(&args.point, args.mach, args.altitude)?;
+    let j = match &args.figures {
+        None => analysis_at(&args.point, args.mach, args.altitude)?,
+        Some(dir) => {
+            let d = vehicle::load(args.point.vehicle.as_deref())?;
+            let o = OpenLoopRequest {
+                mach: args.mach,
+                altitude: args.altitude,
+                physics: args.point.physics(&d)?,
+                ..OpenLoopRequest::default()
+            }
+            .run(&d)?;
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create '{}'", dir.display()))?;
+            let json = serde_json::to_string_pretty(&o)? + "\n";
+            write_atomic(&dir.join("open_loop.json"), json.as_bytes())?;
+            for (name, svg) in ahv_report::figures::open_loop(&o) {
+                write_atomic(&dir.join(name), svg.as_bytes())?;
+            }
+            o.linear
+        }
+    };
     let format = if args.json { Format::Json } else { args.format };
     let out = match format {
         Format::Text => text(&j),

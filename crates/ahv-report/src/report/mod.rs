@@ -20,6 +20,7 @@ use ahv::study::database::{Database, DatabaseRequest, FitRequest, GridChoice};
 use ahv::study::engine::{EnginePoint, EngineRequest, ThrustLine};
 use ahv::study::geometry::Summary;
 use ahv::study::linear::{LinearRequest, LinearResult, PoleZero, PoleZeroRequest, Swept};
+use ahv::study::open_loop::{OpenLoop, OpenLoopRequest};
 use ahv::study::structure::{Modes, ModesRequest};
 use ahv::study::trim::{TrimMap, TrimMapRequest};
 use ahv::study::validation::Comparison;
@@ -50,8 +51,9 @@ pub struct Plan {
     pub fit: FitSettings,
     /// Figs. 10–14.
     pub trim_map: TrimMapRequest,
-    /// The design point: poles, zeros, Table 4.
-    pub linear: LinearRequest,
+    /// The design point: margins, poles, zeros, transfer functions, Bode and time
+    /// responses, limits of feedback, Table 4.
+    pub open_loop: OpenLoopRequest,
     /// Fig. 15.
     pub fig15: PoleZeroRequest,
     /// Fig. 16.
@@ -87,12 +89,15 @@ impl Plan {
 
     fn with(quick: bool) -> Plan {
         let physics = Physics::default();
-        let linear = LinearRequest {
-            mach: 8.0,
-            altitude: 25_000.0,
+        let open_loop = OpenLoopRequest {
+            physics: physics.clone(),
+            ..OpenLoopRequest::default()
+        };
+        let mut table5 = LinearRequest {
+            mach: open_loop.mach,
+            altitude: open_loop.altitude,
             physics: physics.clone(),
         };
-        let mut table5 = linear.clone();
         table5.physics.first_mode_hz = Some(2.0);
         let mut fig15_physics = physics.clone();
         fig15_physics.engine_limits = false;
@@ -167,7 +172,7 @@ impl Plan {
                 altitude: 25_000.0,
                 physics,
             },
-            linear,
+            open_loop,
             table5,
         }
     }
@@ -205,6 +210,7 @@ pub struct Results {
     pub fit: Option<FitFile>,
     pub trim_map: Option<TrimMap>,
     pub linear: Option<LinearResult>,
+    pub open_loop: Option<OpenLoop>,
     pub fig15: Option<PoleZero>,
     pub fig16: Option<PoleZero>,
     pub table5: Option<LinearResult>,
@@ -475,17 +481,35 @@ impl Plan {
                 Ok(())
             },
         );
+        let linear = LinearRequest {
+            mach: self.open_loop.mach,
+            altitude: self.open_loop.altitude,
+            physics: self.open_loop.physics.clone(),
+        };
         r.stage(
             "linearize",
             "Open-loop poles and zeros at Mach 8, 25 km",
-            self.linear.command_line("linearize", v) + " --json",
+            linear.command_line("linearize", v) + " --json",
             |r| {
-                let l = text(self.linear.run(r.d))?;
-                r.json("data/linearize.json", &l)?;
-                r.results.linear = Some(l);
+                let o = text(self.open_loop.run(r.d))?;
+                r.json("data/linearize.json", &o.linear)?;
+                r.results.linear = Some(o.linear.clone());
+                for (name, svg) in figures::open_loop(&o) {
+                    r.file(&format!("data/open_loop/{name}"), svg);
+                }
+                r.json("data/open_loop/open_loop.json", &o)?;
+                r.results.open_loop = Some(o);
                 Ok(())
             },
         );
+        if let Some(s) = r.stages.last_mut() {
+            // The figures come from the same run; their own command names the folder.
+            s.command = format!(
+                "{}; {}",
+                s.command,
+                self.open_loop.command_line(v, "data/open_loop")
+            );
+        }
         for (id, title, request, dir) in [
             (
                 "fig15",
@@ -516,7 +540,7 @@ impl Plan {
         r.stage(
             "table4",
             "Table 4: mode sensitivity",
-            self.linear.command_line("sensitivity", v) + " --json",
+            linear.command_line("sensitivity", v) + " --json",
             |r| match &r.results.linear {
                 // The design point's analysis is Table 4: the same trim, the same model.
                 Some(l) => {

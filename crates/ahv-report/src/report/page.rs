@@ -16,6 +16,88 @@ th{background:#f3f3f3}caption{font-weight:bold;text-align:left;padding:4px 0}\
 figure{margin:1.5em 0}figcaption{font-size:0.9em;color:#444}code{font-size:0.85em;background:#f6f6f6}\
 .missing{color:#b00}.fail{color:#b00;font-weight:bold}";
 
+const TOC: &str = "<nav id=\"contents\"><b>Contents</b><ol>\
+<li><a href=\"#design-point-section\">Design point for control</a></li>\
+<li><a href=\"#vehicle\">Vehicle</a></li>\
+<li><a href=\"#aero\">Aerodynamics and heating</a></li>\
+<li><a href=\"#structure\">Structure and propulsion</a></li>\
+<li><a href=\"#database\">Coefficient database and fitted model</a></li>\
+<li><a href=\"#trim\">Engine envelope and cruise trim</a></li>\
+<li><a href=\"#dynamics\">Dynamic analysis</a></li>\
+<li><a href=\"#open-loop\">Open loop: transfer functions, frequency and time responses</a></li>\
+<li><a href=\"#timing-section\">Timing</a></li></ol></nav>";
+
+/// The paper's open-loop poles at Mach 8, 25 km (§5): by mode, the upper-half-plane member.
+const PAPER_POLES: [(&str, f64, f64); 5] = [
+    ("aeroelastic", -0.87, 19.59),
+    ("short period", -1.8381, 0.0),
+    ("short period", 1.8124, 0.0),
+    ("altitude", -4.45e-4, 0.0),
+    ("phugoid", -1.2e-5, 0.0376),
+];
+
+/// The paper's pole beside one of ours: the same mode, the same sign of the real part for
+/// a real pole.
+fn paper_pole(kind: &str, re: f64, im: f64) -> String {
+    PAPER_POLES
+        .iter()
+        .find(|(k, pr, pi)| {
+            *k == kind && (*pi != 0.0 || im == 0.0) && (im != 0.0 || pr.signum() == re.signum())
+        })
+        .map_or_else(
+            || "–".into(),
+            |&(_, pr, pi)| {
+                if pi == 0.0 {
+                    num(pr, 4)
+                } else {
+                    format!(
+                        "{} {} {}i",
+                        num(pr, 4),
+                        if im < 0.0 { "−" } else { "+" },
+                        num(pi, 4)
+                    )
+                }
+            },
+        )
+}
+
+/// A factored transfer function: `k (s − z₁)…/(s − p₁)…`, roots as `(s ± a)` or conjugate
+/// pairs `(s² + 2ζωs + ω²)`.
+fn factored(tf: &ahv::linear::TransferFunction) -> String {
+    let factors = |roots: &[[f64; 2]]| -> String {
+        let mut out = vec![];
+        for r in roots {
+            if r[1] < 0.0 {
+                continue; // the conjugate of a pair printed once
+            }
+            if r[1] == 0.0 {
+                if r[0] == 0.0 {
+                    out.push("s".to_string());
+                } else {
+                    let sign = if r[0] < 0.0 { "+" } else { "−" };
+                    out.push(format!("(s {sign} {})", num(r[0].abs(), 4)));
+                }
+            } else {
+                let w2 = r[0] * r[0] + r[1] * r[1];
+                let b = -2.0 * r[0];
+                let sign = if b < 0.0 { "−" } else { "+" };
+                out.push(format!("(s² {sign} {}s + {})", num(b.abs(), 4), num(w2, 4)));
+            }
+        }
+        if out.is_empty() {
+            "1".into()
+        } else {
+            out.join("")
+        }
+    };
+    format!(
+        "{} · {} / {}",
+        num(tf.gain, 4),
+        factors(&tf.zeros),
+        factors(&tf.poles)
+    )
+}
+
 /// What the full physics of `p` is, in words.
 pub fn physics_words(p: &Physics) -> String {
     match &p.source {
@@ -166,12 +248,15 @@ pub fn page(
         p.push("</ul>");
     }
     let full = physics_words(&Physics::default());
+    p.push(TOC);
+    design_point_section(&mut p);
     vehicle_section(&mut p, toml_text);
     aero_section(&mut p);
     structure_section(&mut p);
     database_section(&mut p);
     trim_section(&mut p, &full);
     dynamics_section(&mut p, &full);
+    open_loop_section(&mut p, &full);
     timing_section(&mut p);
     p.push("</body></html>\n");
     p.html
@@ -442,15 +527,21 @@ fn dynamics_section(p: &mut Page<'_>, physics: &str) {
                     num(p.re, 4),
                     num(p.im, 4),
                     num(p.frequency_rad_s, 4),
-                    num(p.damping, 4),
+                    // A real pole has no damping ratio (±1 by convention): a dash.
+                    if p.im == 0.0 {
+                        "–".into()
+                    } else {
+                        num(p.damping, 4)
+                    },
                     esc(p.kind),
+                    paper_pole(p.kind, p.re, p.im),
                 ]
             })
             .collect();
         let t = table(
             "poles",
-            "Open-loop poles at the Mach 8, 25 km trim (paper: −0.87 ± 19.59i, −1.8381, 1.8124, −4.45e-4, −1.2e-5 ± 0.0376i)",
-            &["Re (1/s)", "Im (rad/s)", "ω (rad/s)", "ζ", "mode"],
+            "Open-loop poles at the Mach 8, 25 km trim, beside the paper's (§5)",
+            &["Re (1/s)", "Im (rad/s)", "ω (rad/s)", "ζ", "mode", "paper"],
             &rows,
         );
         p.push(&t);
@@ -539,4 +630,149 @@ fn timing_section(p: &mut Page<'_>) {
         &rows,
     );
     p.push(&t);
+}
+
+fn design_point_section(p: &mut Page<'_>) {
+    p.push("<h2 id=\"design-point-section\">Design point for control</h2>");
+    let (Some(o), Some(l)) = (&p.results.open_loop, &p.results.linear) else {
+        p.push(&missing("design-point", "the design point"));
+        return;
+    };
+    let t = &l.trim;
+    let d = &o.design_point;
+    let rows = vec![
+        vec!["Mach".into(), num(t.mach, 2)],
+        vec!["altitude (m)".into(), num(t.altitude, 0)],
+        vec!["V (m/s)".into(), num(d.speed_m_s, 2)],
+        vec!["q (Pa)".into(), num(d.dynamic_pressure_pa, 0)],
+        vec!["α (deg)".into(), num(t.alpha.to_degrees(), 4)],
+        vec!["δe (deg)".into(), num(t.elevator.to_degrees(), 4)],
+        vec!["δT".into(), num(t.fer, 4)],
+        vec![
+            "η".into(),
+            t.eta
+                .iter()
+                .map(|&e| num(e, 4))
+                .collect::<Vec<_>>()
+                .join(", "),
+        ],
+        vec!["L/D".into(), num(d.lift_to_drag, 3)],
+    ];
+    let table_html = table(
+        "design-point",
+        "Trimmed level cruise at the design point (full physics)",
+        &["quantity", "value"],
+        &rows,
+    );
+    p.push(&table_html);
+    let rows: Vec<Vec<String>> = d
+        .margins
+        .iter()
+        .map(|m| {
+            vec![
+                esc(m.quantity),
+                num(m.value, 4),
+                num(m.limit, 4),
+                num(m.margin, 4),
+                esc(m.kind),
+            ]
+        })
+        .collect();
+    let t = table(
+        "margins",
+        "Margins to every limit at the design point",
+        &["quantity", "at trim", "limit", "margin", "limit of"],
+        &rows,
+    );
+    p.push(&t);
+}
+
+fn open_loop_section(p: &mut Page<'_>, physics: &str) {
+    p.push("<h2 id=\"open-loop\">Open loop: transfer functions, frequency and time responses</h2>");
+    let Some(o) = &p.results.open_loop else {
+        p.push(&missing("transfer-functions", "the open-loop study"));
+        return;
+    };
+    let rows: Vec<Vec<String>> = o
+        .transfer_functions
+        .iter()
+        .map(|tf| {
+            vec![
+                format!("{} → {}", esc(tf.input), esc(tf.output)),
+                num(tf.gain, 4),
+                esc(&factored(tf)),
+            ]
+        })
+        .collect();
+    let t = table(
+        "transfer-functions",
+        "Factored transfer functions of the linear model at the design point (SI: rad, m/s; k the high-frequency gain)",
+        &["channel", "k", "G(s)"],
+        &rows,
+    );
+    p.push(&t);
+    let lim = &o.limits;
+    let mut s = String::from(
+        "<div id=\"open-loop-summary\"><p><b>Limits of feedback</b> (Skogestad & Postlethwaite 2005, §5.9):</p><ul>",
+    );
+    for u in &lim.unstable {
+        s += &format!(
+            "<li>unstable {} pole {}: time to double {} s</li>",
+            esc(u.kind),
+            num(u.re, 4),
+            num(u.time_to_double_s, 3)
+        );
+    }
+    for b in &lim.pairs {
+        s += &format!(
+            "<li>δe → γ: RHP zero {} with the {} pole {}: peak sensitivity ‖S‖∞ ≥ |z + p|/|z − p| = {}</li>",
+            num(b.zero, 4),
+            esc(b.kind),
+            num(b.pole, 4),
+            num(b.bound, 3)
+        );
+    }
+    if let Some(r) = lim.zero_over_pole {
+        s += &format!(
+            "<li>fastest RHP zero over fastest unstable pole: {} (a loop needs bandwidth above the pole and below the zero)</li>",
+            num(r, 3)
+        );
+    }
+    if let Some(r) = lim.bending_separation {
+        s += &format!(
+            "<li>first bending frequency over the short period's: {} — the bending mode shows as the resonance in the Bode diagrams</li>",
+            num(r, 3)
+        );
+    }
+    s.push_str("</ul></div>");
+    p.push(&s);
+    for (id, file, caption) in [
+        (
+            "bode-magnitude",
+            "data/open_loop/bode_magnitude.svg",
+            "Bode magnitude of δe → Q and δe → γ",
+        ),
+        (
+            "bode-phase",
+            "data/open_loop/bode_phase.svg",
+            "Bode phase of δe → Q and δe → γ",
+        ),
+        (
+            "step-elevator",
+            "data/open_loop/step_elevator.svg",
+            "Open-loop response to an elevator step",
+        ),
+        (
+            "doublet-elevator",
+            "data/open_loop/doublet_elevator.svg",
+            "Open-loop response to an elevator doublet",
+        ),
+        (
+            "step-fer",
+            "data/open_loop/step_fer.svg",
+            "Open-loop response to a fuel step",
+        ),
+    ] {
+        p.figure(id, "linearize", caption, file, physics);
+    }
 }

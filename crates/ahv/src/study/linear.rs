@@ -115,7 +115,14 @@ fn zeros(z: &[Complex<f64>]) -> Vec<Zero> {
 }
 
 impl LinearResult {
-    fn new(mach: f64, altitude: f64, t: Trim, a: &Analysis, physics: &Physics) -> LinearResult {
+    /// The result of analysis `a` of trim `t`.
+    pub fn from_analysis(
+        mach: f64,
+        altitude: f64,
+        t: Trim,
+        a: &Analysis,
+        physics: &Physics,
+    ) -> LinearResult {
         let ss = &a.state_space;
         LinearResult {
             mach,
@@ -204,7 +211,7 @@ fn analysis_on(
 ) -> Result<LinearResult> {
     let t = trim(m, mach, altitude, &m.omega(), &m.trim_settings(d))?;
     let a = analyse(m, &t.state, &[t.elevator, t.fer])?;
-    Ok(LinearResult::new(mach, altitude, t, &a, physics))
+    Ok(LinearResult::from_analysis(mach, altitude, t, &a, physics))
 }
 
 impl LinearRequest {

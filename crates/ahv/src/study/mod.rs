@@ -23,6 +23,7 @@ pub mod database;
 pub mod engine;
 pub mod geometry;
 pub mod linear;
+pub mod open_loop;
 pub mod physics;
 pub mod simulate;
 pub mod structure;

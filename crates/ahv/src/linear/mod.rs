@@ -25,6 +25,10 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::model::{Model, index};
 
+pub mod channel;
+
+pub use channel::{TransferFunction, frequency_response, time_response, transfer_function};
+
 /// An output of the linear model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
