@@ -203,24 +203,7 @@ impl LineChart {
                         (sx(x) * 100.0).round() / 100.0,
                         (sy(y) * 100.0).round() / 100.0,
                     );
-                    g = match marker {
-                        Marker::Cross => g.add(
-                            Path::new().set(
-                                "d",
-                                Data::new()
-                                    .move_to((px - 4.0, py - 4.0))
-                                    .line_to((px + 4.0, py + 4.0))
-                                    .move_to((px - 4.0, py + 4.0))
-                                    .line_to((px + 4.0, py - 4.0)),
-                            ),
-                        ),
-                        Marker::Circle => g.add(
-                            svg::node::element::Circle::new()
-                                .set("cx", px)
-                                .set("cy", py)
-                                .set("r", 4),
-                        ),
-                    };
+                    g = g.add(marker_at(marker, px, py));
                 }
                 doc = doc.add(g);
             } else {
@@ -232,16 +215,25 @@ impl LineChart {
                         .set("d", data),
                 );
             }
-            doc = doc
-                .add(
+            let key_y = TOP + 6.0 + 16.0 * k as f64;
+            doc = match s.marker {
+                None => doc.add(
                     Line::new()
                         .set("x1", WIDTH + 4.0)
                         .set("x2", WIDTH + 24.0)
-                        .set("y1", TOP + 6.0 + 16.0 * k as f64)
-                        .set("y2", TOP + 6.0 + 16.0 * k as f64)
+                        .set("y1", key_y)
+                        .set("y2", key_y)
                         .set("stroke", colour)
                         .set("stroke-width", 2),
-                )
+                ),
+                Some(m) => doc.add(
+                    marker_at(m, WIDTH + 14.0, key_y)
+                        .set("stroke", colour)
+                        .set("stroke-width", 1.6)
+                        .set("fill", "none"),
+                ),
+            };
+            doc = doc
                 .add(label(
                     WIDTH + 30.0,
                     TOP + 10.0 + 16.0 * k as f64,
@@ -250,6 +242,28 @@ impl LineChart {
                 ));
         }
         doc.to_string()
+    }
+}
+
+/// A marker centred on (x, y), as a group so that it takes the caller's stroke.
+fn marker_at(marker: Marker, x: f64, y: f64) -> Group {
+    match marker {
+        Marker::Cross => Group::new().add(
+            Path::new().set(
+                "d",
+                Data::new()
+                    .move_to((x - 4.0, y - 4.0))
+                    .line_to((x + 4.0, y + 4.0))
+                    .move_to((x - 4.0, y + 4.0))
+                    .line_to((x + 4.0, y - 4.0)),
+            ),
+        ),
+        Marker::Circle => Group::new().add(
+            svg::node::element::Circle::new()
+                .set("cx", x)
+                .set("cy", y)
+                .set("r", 4),
+        ),
     }
 }
 

@@ -211,6 +211,14 @@ fn first_failure(from: f64, to: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
     None
 }
 
+/// (|λ|, Im λ, ζ) of every pole.
+fn linear_poles(a: &crate::linear::Analysis) -> Vec<(f64, f64, f64)> {
+    a.modes
+        .iter()
+        .map(|m| (m.frequency, m.eigenvalue.im, m.damping))
+        .collect()
+}
+
 fn margin(quantity: &'static str, value: f64, limit: f64, kind: &'static str) -> Margin {
     let margin = if limit >= value {
         limit - value
@@ -327,7 +335,18 @@ impl OpenLoopRequest {
             .iter()
             .map(|&(i, o)| transfer_function(ss, i, o))
             .collect::<Result<Vec<_>>>()?;
-        let omega = logspace(-3.0, 3.0, 241);
+        // 40 points a decade, and 41 across each lightly damped resonance (±5ζω) so that
+        // its peak is resolved.
+        let mut omega = logspace(-3.0, 3.0, 241);
+        for p in linear_poles(&analysis) {
+            if p.1 > 0.0 && p.2 < 0.2 {
+                let (w, z) = (p.0, p.2.max(1e-3));
+                omega.extend((0..=40).map(|k| w * (1.0 + 5.0 * z * (k as f64 / 20.0 - 1.0))));
+            }
+        }
+        omega.retain(|w| (1e-3..=1e3).contains(w));
+        omega.sort_by(f64::total_cmp);
+        omega.dedup();
         let bode = [(0, Output::PitchRate), (0, Output::FlightPath)]
             .iter()
             .map(|&(i, o)| {
