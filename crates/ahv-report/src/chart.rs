@@ -233,13 +233,12 @@ impl LineChart {
                         .set("fill", "none"),
                 ),
             };
-            doc = doc
-                .add(label(
-                    WIDTH + 30.0,
-                    TOP + 10.0 + 16.0 * k as f64,
-                    &s.name,
-                    "start",
-                ));
+            doc = doc.add(label(
+                WIDTH + 30.0,
+                TOP + 10.0 + 16.0 * k as f64,
+                &s.name,
+                "start",
+            ));
         }
         doc.to_string()
     }

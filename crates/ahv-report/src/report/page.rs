@@ -98,6 +98,30 @@ fn factored(tf: &ahv::linear::TransferFunction) -> String {
     )
 }
 
+/// `formula` cut after its first `n` terms (they come in the order the term selection
+/// chose them, most important first), saying how many more the fit file holds.
+fn leading_terms(formula: &str, n: usize) -> String {
+    let mut count = 0;
+    let mut cut = None;
+    for (i, _) in formula.match_indices(['+', '−']) {
+        // A separator is an operator between spaces, not the sign of an exponent.
+        if formula[..i].ends_with(' ') && formula[i..].chars().nth(1) == Some(' ') {
+            count += 1;
+            if count == n && cut.is_none() {
+                cut = Some(i);
+            }
+        }
+    }
+    match cut {
+        Some(i) if count >= n => format!(
+            "{}… ({} more terms: data/fit.json)",
+            &formula[..i],
+            count + 1 - n
+        ),
+        _ => formula.to_string(),
+    }
+}
+
 /// What the full physics of `p` is, in words.
 pub fn physics_words(p: &Physics) -> String {
     match &p.source {
@@ -476,7 +500,11 @@ fn database_section(p: &mut Page<'_>) {
         }
         s.push_str("</ul>");
         for q in &f.quality {
-            let _ = write!(s, "<p><code>{}</code></p>", esc(&q.formula));
+            let _ = write!(
+                s,
+                "<p><code>{}</code></p>",
+                esc(&leading_terms(&q.formula, 8))
+            );
         }
         s.push_str("</div>");
         p.push(&s);
@@ -774,5 +802,20 @@ fn open_loop_section(p: &mut Page<'_>, physics: &str) {
         ),
     ] {
         p.figure(id, "linearize", caption, file, physics);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_formulas_show_their_leading_terms() {
+        let f = "C_L = 1.0e-2 + 2.0e-3·α − 3.0e-4·Ma + 4.0·δe − 5.0·η";
+        assert_eq!(
+            leading_terms(f, 3),
+            "C_L = 1.0e-2 + 2.0e-3·α − 3.0e-4·Ma … (2 more terms: data/fit.json)"
+        );
+        assert_eq!(leading_terms(f, 9), f);
     }
 }
