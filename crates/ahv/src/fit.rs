@@ -512,7 +512,7 @@ const FIT_QUANTITIES: [&str; 6] = [
 ];
 
 impl FittedModel {
-    /// The five coefficients `[C_L, C_D, C_M, C_T, C_N]` at inputs `x` (SI, [`VARIABLES`]
+    /// The five coefficients `[C_L, C_D, C_M, C_T, C_N]` at inputs `x` (SI, [`crate::database::VARIABLES`]
     /// order).
     ///
     /// # Errors

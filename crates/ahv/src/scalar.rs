@@ -3,7 +3,7 @@
 //! Every model function is generic over [`Scalar`], so the same code yields plain `f64`
 //! values and, with a dual number from `num-dual`, exact derivatives for trim and
 //! linearization. Branch decisions (windward or leeward, which shock root, which layer of
-//! the atmosphere) are taken on the real part, [`Scalar::re`], so they never depend on the
+//! the atmosphere) are taken on the real part (`re()` of `num_dual::DualNum`), so they never depend on the
 //! derivative parts.
 
 use num_dual::DualNum;

@@ -231,7 +231,7 @@ pub fn shock_expansion<T: Scalar>(gas: Gas, delta: T, mach: T) -> T {
 }
 
 /// Tangent wedge by the exact weak oblique shock: `Cp = (p₂/p∞ − 1)·2/(γM²)` for δ > 0.
-/// Over θ_max(M) − 1.25° … θ_max − 0.25° it is blended ([`detachment_weight`]) into
+/// Over θ_max(M) − 1.25° … θ_max − 0.25° it is blended (`detachment_weight`) into
 /// modified Newtonian, which it is from there on; the second value is `true` where the shock is detached or blended.
 pub fn tangent_wedge<T: Scalar>(gas: Gas, delta: T, mach: T) -> (T, bool) {
     if delta.re() <= 0.0 {
