@@ -430,7 +430,10 @@ fn engine_reports_stations_thrust_and_status() {
     }
     assert_eq!(v["status"], "shock-ingestion");
     assert_eq!(v["stations"].as_array().unwrap().len(), 6);
-    assert!(std::fs::read_to_string(&fig).unwrap().contains("δT = 1"));
+    // δT = 1 chokes the combustor at every α at Mach 8: its line is empty and has no
+    // legend entry; δT = 0.6 runs.
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    assert!(svg.contains("δT = 0.6") && !svg.contains("δT = 1<"));
     let no_fuel: Value = serde_json::from_str(&stdout(&[
         "engine", "--mach", "8", "--alpha", "2", "--fer", "0", "--json",
     ]))

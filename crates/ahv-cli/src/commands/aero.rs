@@ -10,7 +10,8 @@ use ahv::thermal::Wall;
 use clap::{Args, ValueEnum};
 
 use crate::args::{Sweep, finite, sweep};
-use crate::commands::{geometry::read_mesh, vehicle};
+use crate::commands::geometry::read_mesh;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv aero`.
@@ -28,11 +29,10 @@ pub struct AeroArgs {
     /// Elevator deflection in degrees (trailing edge down positive), or a sweep
     #[arg(long, value_name = "DEG", default_value = "0", value_parser = sweep, allow_hyphen_values = true)]
     elevator: Sweep,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE", conflicts_with = "mesh")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// A closed body from an STL file (metres) instead of the vehicle
-    #[arg(long, value_name = "FILE.stl", requires_all = ["ref_area", "ref_length"])]
+    #[arg(long, value_name = "FILE.stl", requires_all = ["ref_area", "ref_length"], conflicts_with = "vehicle")]
     mesh: Option<PathBuf>,
     /// Windward method for --mesh
     #[arg(long, value_enum, default_value = "tangent-wedge", requires = "mesh")]
@@ -150,7 +150,7 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
                 moment: args.moment_ref.unwrap_or([0.0; 3]),
             },
         )?,
-        None => AeroBody::vehicle(&vehicle::load(args.vehicle.as_deref())?)?,
+        None => AeroBody::vehicle(&args.vehicle.load()?)?,
     };
     let deg = |s: &Sweep| -> Vec<f64> { s.values().iter().map(|d| d.to_radians()).collect() };
     let request = AeroSweepRequest {

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::args::finite;
 use crate::commands::aero::OnOff;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv database`.
@@ -50,9 +50,8 @@ pub struct DatabaseArgs {
     /// Structural temperature in K (stiffness and wall temperature)
     #[arg(long, value_name = "K", default_value = "310.15", value_parser = finite)]
     structure_temperature: f64,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Print the summary as JSON (and no progress bar)
     #[arg(long)]
     json: bool,
@@ -93,7 +92,7 @@ struct Summary {
 
 /// Runs `ahv database`.
 pub fn run(args: &DatabaseArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let grid = if args.grid == "trim" {
         GridChoice::AroundTrim {
             mach: args.trim_mach,
@@ -117,10 +116,7 @@ pub fn run(args: &DatabaseArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let db = request.run(&d, &crate::progress::Bars::new(args.json))?;
     let seconds = start.elapsed().as_secs_f64();
-    let name = args
-        .vehicle
-        .as_ref()
-        .map_or_else(|| "default".into(), |p| p.display().to_string());
+    let name = args.vehicle.name().unwrap_or_else(|| "default".into());
     let sidecar = db.sidecar(&name);
     let sidecar_text = serde_json::to_string_pretty(&sidecar)? + "\n";
     let arrow_path = beside(&args.out, ".arrow");

@@ -1,15 +1,13 @@
 //! `ahv divergence`: the flexible poles against Mach at one altitude, and the Mach number
 //! where the structure first diverges (a pole crosses into the right half-plane).
 
-use std::path::PathBuf;
-
 use ahv::study::aeroelastic::DivergenceRequest;
 use ahv::vehicle::Options;
 use clap::Args;
 
 use crate::args::{Sweep, finite, sweep};
 use crate::commands::aero::OnOff;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 
 /// Flags of `ahv divergence`.
 #[derive(Debug, Args)]
@@ -42,9 +40,8 @@ pub struct DivergenceArgs {
     /// body; not in the paper's equations)
     #[arg(long)]
     deflection_incidence: bool,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Print JSON
     #[arg(long)]
     json: bool,
@@ -52,7 +49,7 @@ pub struct DivergenceArgs {
 
 /// Runs `ahv divergence`.
 pub fn run(args: &DivergenceArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let out = DivergenceRequest {
         machs: args.mach.values(),
         altitude: args.altitude,

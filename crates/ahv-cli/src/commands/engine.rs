@@ -7,7 +7,7 @@ use ahv::study::engine::EngineRequest;
 use clap::Args;
 
 use crate::args::finite;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv engine`.
@@ -28,9 +28,8 @@ pub struct EngineArgs {
     /// First-mode displacement η (the nose slope turns the forebody flow, eq. 36)
     #[arg(long, default_value = "0", value_parser = finite, allow_negative_numbers = true)]
     eta: f64,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Write CT against α (0–10°) for FER 0.2–1 at this Mach and altitude (the paper's Fig. 6)
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
@@ -41,7 +40,7 @@ pub struct EngineArgs {
 
 /// Runs `ahv engine`.
 pub fn run(args: &EngineArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let request = EngineRequest {
         mach: args.mach,
         altitude: args.altitude,

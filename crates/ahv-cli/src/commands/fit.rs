@@ -12,7 +12,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 
 use crate::commands::database::beside;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv fit`.
@@ -36,9 +36,8 @@ pub struct FitArgs {
     /// Cross-validation folds
     #[arg(long, default_value = "5", value_parser = clap::value_parser!(u16).range(2..=50))]
     folds: u16,
-    /// Vehicle file (TOML) the database was made with; the embedded default when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Print the result as JSON
     #[arg(long)]
     json: bool,
@@ -67,7 +66,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
             outputs: vec![],
         }
     };
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let sidecar_path = beside(&args.database, ".json");
     let sidecar = if sidecar_path.exists() {
         let text = String::from_utf8_lossy(&read(&sidecar_path, "sidecar")?).into_owned();

@@ -6,7 +6,7 @@ use ahv::geometry::{Geometry, Mesh, export, stl};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// `ahv geometry` subcommands.
@@ -23,9 +23,8 @@ pub enum GeometryCommand {
 /// Where the surface comes from.
 #[derive(Debug, Args)]
 pub struct Source {
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// A user mesh (ASCII or binary STL, metres) instead of a generated vehicle
     #[arg(long, value_name = "FILE.stl", conflicts_with = "vehicle")]
     mesh: Option<PathBuf>,
@@ -68,9 +67,8 @@ pub struct ExportArgs {
 /// Flags of `ahv geometry three-view`.
 #[derive(Debug, Args)]
 pub struct ThreeViewArgs {
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Output SVG file
     #[arg(long, value_name = "FILE.svg")]
     out: PathBuf,
@@ -94,7 +92,7 @@ impl Surface {
         Ok(match &source.mesh {
             Some(path) => Surface::User(Box::new(read_mesh(path)?)),
             None => {
-                let d = vehicle::load(source.vehicle.as_deref())?;
+                let d = source.vehicle.load()?;
                 Surface::Vehicle(Box::new(Geometry::new(&d)?))
             }
         })
@@ -124,7 +122,7 @@ pub fn run(cmd: &GeometryCommand) -> anyhow::Result<()> {
             write_atomic(&args.out, &bytes)
         }
         GeometryCommand::ThreeView(args) => {
-            let d = vehicle::load(args.vehicle.as_deref())?;
+            let d = args.vehicle.load()?;
             let g = Geometry::new(&d)?;
             write_atomic(
                 &args.out,

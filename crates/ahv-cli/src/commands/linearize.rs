@@ -15,7 +15,7 @@ use clap::{Args, ValueEnum};
 use crate::args::{Sweep, finite, sweep};
 use crate::commands::aero::OnOff;
 use crate::commands::flight::ModelArgs;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// The flight condition and model of a linear analysis.
@@ -37,9 +37,8 @@ pub struct PointArgs {
     /// outside the scramjet envelope too (the paper's Fig. 15 reaches q = 181 kPa at 22 km)
     #[arg(long, value_enum, default_value = "on")]
     engine_limits: OnOff,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     #[command(flatten)]
     model: ModelArgs,
 }
@@ -108,7 +107,7 @@ impl PointArgs {
 
 /// Builds the model, trims it at (`mach`, `altitude`) and analyses the trim.
 fn analysis_at(p: &PointArgs, mach: f64, altitude: f64) -> anyhow::Result<LinearResult> {
-    let d = vehicle::load(p.vehicle.as_deref())?;
+    let d = p.vehicle.load()?;
     Ok(LinearRequest {
         mach,
         altitude,
@@ -220,7 +219,7 @@ pub fn run(args: &LinearizeArgs) -> anyhow::Result<()> {
     let j = match &args.figures {
         None => analysis_at(&args.point, args.mach, args.altitude)?,
         Some(dir) => {
-            let d = vehicle::load(args.point.vehicle.as_deref())?;
+            let d = args.point.vehicle.load()?;
             let o = OpenLoopRequest {
                 mach: args.mach,
                 altitude: args.altitude,
@@ -315,7 +314,7 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
     };
     let range: Sweep = sweep(&args.sweep[1])
         .map_err(|e| crate::bad_input(anyhow::anyhow!("--sweep {}: {e}", args.sweep[0])))?;
-    let d = vehicle::load(args.point.vehicle.as_deref())?;
+    let d = args.point.vehicle.load()?;
     let pz = PoleZeroRequest {
         swept: what,
         values: range.values(),

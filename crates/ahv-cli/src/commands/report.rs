@@ -12,14 +12,13 @@ use ahv_report::report::{Plan, Report};
 use anyhow::Context;
 use clap::Args;
 
-use crate::commands::vehicle;
+use crate::commands::vehicle::{self, VehicleArgs};
 
 /// Flags of `ahv report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Output folder: index.html and data/
     #[arg(long, value_name = "DIR", default_value = "report")]
     out: PathBuf,
@@ -47,13 +46,13 @@ fn write_files(dir: &Path, report: &Report) -> anyhow::Result<()> {
 
 /// Runs `ahv report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
-    let (d, text) = vehicle::load_with_text(args.vehicle.as_deref())?;
+    let (d, text) = vehicle::load_with_text(args.vehicle.vehicle.as_deref())?;
     let plan = if args.quick {
         Plan::quick()
     } else {
         Plan::full()
     };
-    let name = args.vehicle.as_ref().map(|p| p.display().to_string());
+    let name = args.vehicle.name();
     let bars = crate::progress::Bars::new(args.json);
     let report = plan.run(&d, name.as_deref(), &text, &bars)?;
     let parent = match args.out.parent() {

@@ -7,7 +7,7 @@ use ahv::study::aeroelastic::ResponseRequest;
 use clap::Args;
 
 use crate::args::finite;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv response`.
@@ -38,9 +38,8 @@ pub struct ResponseArgs {
     /// Duration in seconds
     #[arg(long, value_name = "S", default_value = "3", value_parser = finite)]
     duration: f64,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Output SVG chart of C_T against time
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
@@ -51,7 +50,7 @@ pub struct ResponseArgs {
 
 /// Runs `ahv response`.
 pub fn run(args: &ResponseArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let request = ResponseRequest {
         machs: args.mach.clone(),
         temperatures: args.temperature.clone(),

@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use crate::args::finite;
 use crate::commands::aero::OnOff;
 use crate::commands::flight::ModelArgs;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Integrators by name.
@@ -79,9 +79,8 @@ pub struct SimulateArgs {
     /// Inverse-square gravity with the round-earth centripetal term (flat earth otherwise)
     #[arg(long)]
     round_earth: bool,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     #[command(flatten)]
     model: ModelArgs,
     /// Write the trajectory as CSV
@@ -111,7 +110,7 @@ fn doublet(s: &str) -> Result<(f64, f64), String> {
 
 /// Runs `ahv simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let options = Options {
         modes: args.modes,
         structure_temperature: args.structure_temperature,

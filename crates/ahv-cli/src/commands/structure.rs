@@ -6,7 +6,7 @@ use ahv::study::structure::ModesRequest;
 use clap::Args;
 
 use crate::args::finite;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv structure`.
@@ -18,9 +18,8 @@ pub struct StructureArgs {
     /// Number of bending modes (1–20)
     #[arg(long, default_value = "4")]
     modes: usize,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Write the mode shapes (the paper's Fig. 4) as an SVG chart
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
@@ -31,7 +30,7 @@ pub struct StructureArgs {
 
 /// Runs `ahv structure`.
 pub fn run(args: &StructureArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let out = ModesRequest {
         temperature: args.temperature,
         modes: args.modes,

@@ -1,7 +1,5 @@
 //! `ahv trim`: steady level cruise at a Mach number and altitude.
 
-use std::path::PathBuf;
-
 use ahv::study::trim::TrimRequest;
 use ahv::vehicle::Options;
 use clap::Args;
@@ -9,7 +7,7 @@ use clap::Args;
 use crate::args::finite;
 use crate::commands::aero::OnOff;
 use crate::commands::flight::ModelArgs;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 
 /// Flags of `ahv trim`.
 #[derive(Debug, Args)]
@@ -29,9 +27,8 @@ pub struct TrimArgs {
     /// Skin friction (the wall at the structural temperature)
     #[arg(long, value_enum, default_value = "on")]
     viscous: OnOff,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     #[command(flatten)]
     model: ModelArgs,
     /// Print JSON
@@ -41,7 +38,7 @@ pub struct TrimArgs {
 
 /// Runs `ahv trim`.
 pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let options = Options {
         modes: args.modes,
         structure_temperature: args.structure_temperature,

@@ -10,7 +10,7 @@ use clap::Args;
 
 use crate::args::{Sweep, finite, sweep};
 use crate::commands::aero::OnOff;
-use crate::commands::vehicle;
+use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
 
 /// Flags of `ahv trim-map` and `ahv envelope`.
@@ -28,16 +28,15 @@ pub struct MapArgs {
     /// Structural temperature in K
     #[arg(long, value_name = "K", default_value = "310.15", value_parser = finite)]
     structure_temperature: f64,
-    /// Vehicle file (TOML); the embedded default vehicle when omitted
-    #[arg(long, value_name = "FILE")]
-    vehicle: Option<PathBuf>,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
     /// Output folder (trim_map.csv and the figures)
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
 }
 
 fn map(args: &MapArgs) -> anyhow::Result<TrimMap> {
-    let d = vehicle::load(args.vehicle.as_deref())?;
+    let d = args.vehicle.load()?;
     let physics = Physics::full(Options {
         viscous: args.viscous == OnOff::On,
         structure_temperature: args.structure_temperature,

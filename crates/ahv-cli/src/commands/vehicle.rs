@@ -25,6 +25,26 @@ pub struct CheckArgs {
     json: bool,
 }
 
+/// `--vehicle FILE`, shared by every command that runs on a vehicle.
+#[derive(Debug, Clone, Args)]
+pub struct VehicleArgs {
+    /// Vehicle file (TOML); the embedded default vehicle when omitted
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+}
+
+impl VehicleArgs {
+    /// The vehicle these flags name.
+    pub fn load(&self) -> anyhow::Result<Description> {
+        load(self.vehicle.as_deref())
+    }
+
+    /// The file as given, for provenance; `None` for the embedded default.
+    pub fn name(&self) -> Option<String> {
+        self.vehicle.as_ref().map(|p| p.display().to_string())
+    }
+}
+
 /// Loads the vehicle from `path`, or the embedded default.
 pub fn load(path: Option<&Path>) -> anyhow::Result<Description> {
     Ok(load_with_text(path)?.0)

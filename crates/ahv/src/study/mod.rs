@@ -59,9 +59,22 @@ pub(crate) fn check_count(quantity: &'static str, n: usize) -> Result<()> {
     )
 }
 
+/// Degrees of `x` rad, with the round-off of a degrees → radians → degrees round trip
+/// removed: an angle typed as 3° prints as 3, not 3.0000000000000004. Only a value within
+/// 1e-13 (relative) of a number with at most nine decimals is snapped to it.
+pub fn degrees(x: f64) -> f64 {
+    let d = x.to_degrees();
+    let r = (d * 1e9).round() / 1e9;
+    if (d - r).abs() <= 1e-13 * d.abs().max(1.0) {
+        r
+    } else {
+        d
+    }
+}
+
 /// Serialises radians as degrees (a field named `…_deg`).
 pub(crate) fn deg<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.serialize_f64(x.to_degrees())
+    s.serialize_f64(degrees(*x))
 }
 
 /// Serialises an optional angle in radians as degrees.
@@ -70,7 +83,7 @@ pub(crate) fn deg_opt<S: serde::Serializer>(
     s: S,
 ) -> std::result::Result<S::Ok, S::Error> {
     match x {
-        Some(x) => s.serialize_some(&x.to_degrees()),
+        Some(x) => s.serialize_some(&degrees(*x)),
         None => s.serialize_none(),
     }
 }
@@ -111,4 +124,19 @@ pub(crate) fn command(words: Vec<String>, vehicle: Option<&str>) -> String {
         s.push_str(v);
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typed_angles_print_as_typed_and_computed_ones_keep_their_digits() {
+        assert_eq!(degrees(3f64.to_radians()), 3.0);
+        assert_eq!(degrees((-0.1f64).to_radians()), -0.1);
+        let alpha = 0.062_157_843_2_f64;
+        assert_eq!(degrees(alpha), alpha.to_degrees());
+        assert_eq!(sweep_text(&[6.0, 6.5, 7.0]), "6:7:0.5");
+        assert_eq!(sweep_text(&[6.0, 7.0, 9.0]), "6,7,9");
+    }
 }
