@@ -57,11 +57,13 @@ fn aero(c: &mut Criterion) {
     for (name, thermal) in [
         (
             "fixed wall",
-            ahv::thermal::ThermalModel::from_description(&d).with_fixed_wall(1000.0),
+            ahv::thermal::ThermalModel::from_description(&d)
+                .expect("the default thermal model")
+                .with_fixed_wall(1000.0),
         ),
         (
             "radiative wall",
-            ahv::thermal::ThermalModel::from_description(&d),
+            ahv::thermal::ThermalModel::from_description(&d).expect("the default thermal model"),
         ),
     ] {
         group.bench_function(

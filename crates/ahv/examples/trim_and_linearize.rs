@@ -33,8 +33,9 @@ fn main() -> Result<(), ahv::Error> {
         println!("zero δe→γ {:>10.5} {:+10.5}i", z.re, z.im);
     }
     // The same linear model as a MATLAB script and a python-control snippet.
-    let m = state_space::matlab(&l);
-    let py = state_space::python(&l);
+    let condition = l.condition();
+    let m = state_space::matlab(&l.named(&condition));
+    let py = state_space::python(&l.named(&condition));
     println!(
         "MATLAB script: {} lines; Python: {} lines",
         m.lines().count(),

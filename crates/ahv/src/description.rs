@@ -312,7 +312,7 @@ pub struct Thermal {
     /// Transition criterion.
     pub transition: TransitionSpec,
     /// μ* law.
-    pub viscosity: crate::thermal::ViscosityLaw,
+    pub viscosity: ViscosityLaw,
     /// Prandtl number.
     pub prandtl: f64,
     /// Fixed wall temperatures (K) by component name (`wing`, `forebody`, …).
@@ -332,6 +332,16 @@ pub struct MeshResolution {
     pub wing_span_points: usize,
     /// Chordwise and spanwise points of each elevator.
     pub elevator_points: usize,
+}
+
+/// How μ* follows from μ_e (the `[thermal]` section's `viscosity`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityLaw {
+    /// `μ*/μ_e = (T*/T_e)^w` with w = 0.75 (paper eq. 11).
+    PowerLaw,
+    /// Sutherland's law at T* (USSA 1976 constants).
+    Sutherland,
 }
 
 impl Description {
@@ -468,14 +478,6 @@ impl Description {
             x_root_le >= 0.0,
             "≤ wing.x_te·body.L (root starts behind the nose)",
         )?;
-        // A straight trailing edge is not required, but the tip must not end behind it…
-        let tip_le = x_root_le + w.l_ws * w.t_s.to_radians().tan();
-        require(
-            "wing.T_S",
-            w.t_s,
-            tip_le + w.l_wt <= w.x_te * b.l + crate::geometry::profile::STRAIGHT_TE * w.l_wr,
-            "tip trailing edge not behind the root trailing edge (swept-back trailing edges are not modelled)",
-        )?;
         positive("elevator.chord", e.chord)?;
         positive("elevator.span", e.span)?;
         require(
@@ -580,17 +582,7 @@ impl Description {
             t.prandtl > 0.1 && t.prandtl < 10.0,
             "in (0.1, 10)",
         )?;
-        for (name, &tw) in &t.component_wall {
-            let known = crate::geometry::Component::ALL
-                .iter()
-                .any(|c| c.name() == name);
-            if !known {
-                return Err(Error::VehicleFile {
-                    message: format!(
-                        "[thermal.component_wall]: unknown component '{name}' (use one of upper-surface, forebody, nacelle, afterbody, side, base, wing, elevator)"
-                    ),
-                });
-            }
+        for &tw in t.component_wall.values() {
             require(
                 "thermal.component_wall",
                 tw,
@@ -615,8 +607,9 @@ impl Description {
         count("mesh.stations", m.stations, 4, 20_000)?;
         count("mesh.body_span_points", m.body_span_points, 2, 2_000)?;
         count("mesh.wing_span_points", m.wing_span_points, 2, 2_000)?;
-        count("mesh.elevator_points", m.elevator_points, 2, 2_000)?;
-        crate::geometry::profile::Profile::new(self).map(|_| ())
+        count("mesh.elevator_points", m.elevator_points, 2, 2_000)
+        // Geometric consistency (the outline's pieces fitting together) is the geometry
+        // builder's check, and component names the thermal model's.
     }
 }
 

@@ -35,15 +35,7 @@ use crate::solve::{lift, newton_bisect};
 /// Stefan–Boltzmann constant (W m⁻² K⁻⁴), CODATA 2018.
 pub const STEFAN_BOLTZMANN: f64 = 5.670_374_419e-8;
 
-/// How μ* follows from μ_e.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ViscosityLaw {
-    /// `μ*/μ_e = (T*/T_e)^w` with w = 0.75 (paper eq. 11).
-    PowerLaw,
-    /// Sutherland's law at T* (USSA 1976 constants).
-    Sutherland,
-}
+pub use crate::description::ViscosityLaw;
 
 /// Where the boundary layer turns turbulent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -178,7 +170,7 @@ pub(crate) fn edge_state_with<T: Scalar>(
 
 /// `exp(Δs/c_p) = (T₂/T₁)(p₁/p₂)^{(γ−1)/γ}` across the weak oblique shock of deflection δ,
 /// blended into the normal shock where the tangent wedge blends into modified Newtonian
-/// ([`crate::aero::pressure::detachment_weight`]).
+/// ([`crate::gas::detachment_weight`]).
 fn shock_entropy<T: Scalar>(gas: Gas, mach: T, delta: T, theta_max: Option<T>) -> T {
     let g = gas.gamma();
     let k = (g - 1.0) / g;
@@ -190,7 +182,7 @@ fn shock_entropy<T: Scalar>(gas: Gas, mach: T, delta: T, theta_max: Option<T>) -
     let Some(theta_max) = theta_max else {
         return normal;
     };
-    let w = crate::aero::pressure::detachment_weight(delta, theta_max);
+    let w = crate::gas::detachment_weight(delta, theta_max);
     if w.re() >= 1.0 {
         return normal;
     }
@@ -416,9 +408,24 @@ impl ThermalModel {
     }
 
     /// The model of the `[thermal]` section.
-    pub fn from_description(d: &crate::description::Description) -> ThermalModel {
+    ///
+    /// # Errors
+    /// [`Error::VehicleFile`] for a `[thermal.component_wall]` key that names no component.
+    pub fn from_description(d: &crate::description::Description) -> Result<ThermalModel> {
         use crate::description::{TransitionName, TransitionSpec, WallSpec};
         let t = &d.thermal;
+        for name in t.component_wall.keys() {
+            if !crate::geometry::Component::ALL
+                .iter()
+                .any(|c| c.name() == name)
+            {
+                return Err(crate::error::Error::VehicleFile {
+                    message: format!(
+                        "[thermal.component_wall]: unknown component '{name}' (use one of upper-surface, forebody, nacelle, afterbody, side, base, wing, elevator)"
+                    ),
+                });
+            }
+        }
         let transition = match t.transition {
             TransitionSpec::Reynolds(re) => Transition::Reynolds(re),
             TransitionSpec::Named(TransitionName::Correlation) => Transition::Correlation,
@@ -442,7 +449,7 @@ impl ThermalModel {
                 m.walls[c as usize] = Wall::Fixed(tw);
             }
         }
-        m
+        Ok(m)
     }
 
     /// With every wall at the fixed temperature `tw` (K).

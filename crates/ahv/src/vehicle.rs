@@ -120,7 +120,7 @@ impl Vehicle {
             mass,
             beam,
             omega,
-            thermal: ThermalModel::from_description(d)
+            thermal: ThermalModel::from_description(d)?
                 .with_fixed_wall(options.structure_temperature),
             options,
         })

@@ -241,8 +241,8 @@ pub fn run(args: &LinearizeArgs) -> anyhow::Result<()> {
     let out = match format {
         Format::Text => text(&j),
         Format::Json => serde_json::to_string_pretty(&j)? + "\n",
-        Format::M => state_space::matlab(&j),
-        Format::Py => state_space::python(&j),
+        Format::M => state_space::matlab(&j.named(&j.condition())),
+        Format::Py => state_space::python(&j.named(&j.condition())),
     };
     match &args.out {
         Some(path) => write_atomic(path, out.as_bytes())?,

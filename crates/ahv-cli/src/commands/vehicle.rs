@@ -71,6 +71,8 @@ pub fn run(cmd: &VehicleCommand) -> anyhow::Result<()> {
         VehicleCommand::Default => print!("{DEFAULT_TOML}"),
         VehicleCommand::Check(args) => {
             let d = load(Some(&args.file))?;
+            ahv::study::geometry::check(&d)
+                .with_context(|| format!("'{}'", args.file.display()))?;
             if args.json {
                 let v = serde_json::json!({ "file": args.file, "valid": true, "body_length_m": d.body.l });
                 println!("{}", serde_json::to_string_pretty(&v)?);

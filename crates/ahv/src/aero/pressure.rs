@@ -10,6 +10,7 @@
 //! 0 and slope 2/√(M² − 1) on both sides.
 
 use crate::description::PressureMethod;
+use crate::gas::detachment_weight;
 use crate::gas::{Gas, ShockBranch};
 use crate::scalar::{Scalar, smooth_max, smooth_min, smootherstep, smoothstep};
 
@@ -33,19 +34,6 @@ const RAD_TO_DEG: f64 = 180.0 / std::f64::consts::PI;
 const K_BLEND: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// Regularisation angle δ₀ of the Dahlem–Buck Mach correction η (rad): 0.5°.
 const ETA_FLOOR: f64 = 0.5 * std::f64::consts::PI / 180.0;
-/// Width of the blend from the attached shock to its detached limit (rad): 1°.
-const DETACH_BLEND: f64 = std::f64::consts::PI / 180.0;
-/// Where that blend ends below θ_max (rad): 0.25°, so that the attached solution, whose
-/// slope grows like 1/√(θ_max − θ), is never weighed in close to θ_max (the blend is then
-/// C¹ with a bounded second derivative).
-const DETACH_MARGIN: f64 = 0.25 * std::f64::consts::PI / 180.0;
-
-/// Weight of the detached limit (modified Newtonian, normal shock) at deflection δ: 0 below
-/// θ_max(M) − 1.25°, 1 above θ_max − 0.25°, a smootherstep between (C², as the attached
-/// solution curves strongly there); θ_max carries its dependence on Mach.
-pub(crate) fn detachment_weight<T: Scalar>(delta: T, theta_max: T) -> T {
-    smootherstep((delta - theta_max + (DETACH_MARGIN + DETACH_BLEND)) / DETACH_BLEND)
-}
 /// sin δ_b of the band |δ| < δ_b = 2° in which the approximate laws are joined to
 /// Busemann's theory ([`cp`]).
 pub(crate) const CORE_SIN: f64 = 0.034_899_496_702_500_97; // sin 2°

@@ -199,7 +199,7 @@ mod viscous {
             pressure: a.pressure,
             temperature: a.temperature,
         };
-        (m, ThermalModel::from_description(&d), fs)
+        (m, ThermalModel::from_description(&d).unwrap(), fs)
     }
 
     #[test]

@@ -22,7 +22,7 @@ mod rayleigh;
 mod taylor_maccoll;
 
 pub use normal_shock::NormalShock;
-pub use oblique_shock::{ObliqueShock, ShockBranch};
+pub use oblique_shock::{ObliqueShock, ShockBranch, detachment_weight};
 pub use prandtl_meyer::Expansion;
 pub use rayleigh::RayleighRatios;
 pub use taylor_maccoll::{ConeFlow, MIN_CONE_HALF_ANGLE};

@@ -76,6 +76,14 @@ impl Profile {
         let b = &d.body;
         let w = &d.wing;
         let l = b.l;
+        // A straight trailing edge is not required, but the tip must not end behind it…
+        let tip_le = w.x_te * l - w.l_wr + w.l_ws * w.t_s.to_radians().tan();
+        require(
+            "wing.T_S",
+            w.t_s,
+            tip_le + w.l_wt <= w.x_te * l + STRAIGHT_TE * w.l_wr,
+            "tip trailing edge not behind the root trailing edge (swept-back trailing edges are not modelled)",
+        )?;
         let mut p = Profile {
             length: l,
             width: b.w,

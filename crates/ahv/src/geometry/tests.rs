@@ -163,7 +163,8 @@ mod random_vehicles {
             g.c_w = cw; g.z_fraction = zf;
             d.mesh.stations = stations; d.mesh.body_span_points = nb; d.mesh.wing_span_points = nw;
             let (wr_m, wt_m, ws_m) = (g.l_wr, g.l_wt, g.l_ws);
-            prop_assume!(d.validate().is_ok());
+            // Valid ranges and a consistent outline: then the mesh must build.
+            prop_assume!(d.validate().is_ok() && crate::geometry::profile::Profile::new(&d).is_ok());
             // The engine's contraction must leave a diverging nozzle for this outline.
             if let Err(crate::Error::InvalidVehicle { key: "engine.internal_contraction", .. }) =
                 Geometry::new(&d)

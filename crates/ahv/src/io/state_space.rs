@@ -1,19 +1,32 @@
 //! The linear model as a MATLAB script (`ss` with state, input and output names) or a
 //! python-control snippet, with the trim it was taken at in the header, so that the
 //! numbers carry their context as JSBSim's `FGLinearization` output does. The JSON form is
-//! [`LinearResult`]'s serialisation.
+//! the serialisation of `study::linear::LinearResult`, which also gives the [`Named`] view
+//! these writers take.
 
-use crate::study::linear::LinearResult;
+/// A state space with names and the condition it was taken at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Named<'a> {
+    /// A, row by row.
+    pub a: &'a [Vec<f64>],
+    /// B.
+    pub b: &'a [Vec<f64>],
+    /// C.
+    pub c: &'a [Vec<f64>],
+    /// D.
+    pub d: &'a [Vec<f64>],
+    /// State names with units.
+    pub states: &'a [String],
+    /// Input names with units.
+    pub inputs: &'a [&'static str],
+    /// Output names with units.
+    pub outputs: &'a [&'static str],
+    /// One line saying where it was taken (flight condition, trim).
+    pub condition: &'a str,
+}
 
-fn header(comment: &str, l: &LinearResult) -> String {
-    format!(
-        "{comment} ahv linearize: Mach {} at {} m (alpha {:.4} deg, elevator {:.4} deg, fer {:.4})\n",
-        l.mach,
-        l.altitude,
-        l.trim.alpha.to_degrees(),
-        l.trim.elevator.to_degrees(),
-        l.trim.fer,
-    )
+fn header(comment: &str, l: &Named<'_>) -> String {
+    format!("{comment} ahv linearize: {}\n", l.condition)
 }
 
 fn matrix(m: &[Vec<f64>], row: (&str, &str), sep: &str, open: &str, close: &str) -> String {
@@ -38,36 +51,36 @@ fn quoted(names: &[impl AsRef<str>], open: &str, close: &str) -> String {
 }
 
 /// A MATLAB script building the named `ss(A, B, C, D)`.
-pub fn matlab(l: &LinearResult) -> String {
+pub fn matlab(l: &Named<'_>) -> String {
     let m = |x: &[Vec<f64>]| matrix(x, ("", " "), "; ", "[", "]");
     format!(
         "{}A = {};\nB = {};\nC = {};\nD = {};\n\
          sys = ss(A, B, C, D, 'StateName', {}, 'InputName', {}, 'OutputName', {});\n",
         header("%", l),
-        m(&l.a),
-        m(&l.b),
-        m(&l.c),
-        m(&l.d),
-        quoted(&l.states, "{", "}"),
-        quoted(&l.inputs, "{", "}"),
-        quoted(&l.outputs, "{", "}"),
+        m(l.a),
+        m(l.b),
+        m(l.c),
+        m(l.d),
+        quoted(l.states, "{", "}"),
+        quoted(l.inputs, "{", "}"),
+        quoted(l.outputs, "{", "}"),
     )
 }
 
 /// A Python snippet building the named `control.ss(A, B, C, D)`.
-pub fn python(l: &LinearResult) -> String {
+pub fn python(l: &Named<'_>) -> String {
     let m = |x: &[Vec<f64>]| matrix(x, ("[", ", "), ",\n    ", "np.array([", "])");
     format!(
         "{}import numpy as np\nimport control\n\n\
          A = {}\nB = {}\nC = {}\nD = {}\n\
          sys = control.ss(A, B, C, D, states={}, inputs={}, outputs={})\n",
         header("#", l),
-        m(&l.a),
-        m(&l.b),
-        m(&l.c),
-        m(&l.d),
-        quoted(&l.states, "[", "]"),
-        quoted(&l.inputs, "[", "]"),
-        quoted(&l.outputs, "[", "]"),
+        m(l.a),
+        m(l.b),
+        m(l.c),
+        m(l.d),
+        quoted(l.states, "[", "]"),
+        quoted(l.inputs, "[", "]"),
+        quoted(l.outputs, "[", "]"),
     )
 }

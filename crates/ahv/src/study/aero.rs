@@ -33,7 +33,7 @@ impl AeroBody {
         Ok(AeroBody {
             model: AeroModel::new(&g, d),
             mesh: g.mesh,
-            thermal: ThermalModel::from_description(d),
+            thermal: ThermalModel::from_description(d)?,
         })
     }
 

@@ -98,3 +98,15 @@ pub fn summary(mesh: &Mesh, flow_path: Option<&FlowPath>) -> Summary {
         }),
     }
 }
+
+/// Every check of a vehicle description: its ranges (done when it was parsed), its
+/// geometric consistency (the outline's pieces fit together, the engine has an inlet and an
+/// exit) and its thermal model's component names — what `ahv vehicle check` runs.
+///
+/// # Errors
+/// The first inconsistency, naming the key, its value and the constraint.
+pub fn check(d: &crate::description::Description) -> crate::Result<()> {
+    crate::geometry::Geometry::new(d)?;
+    crate::thermal::ThermalModel::from_description(d)?;
+    Ok(())
+}

@@ -156,6 +156,33 @@ impl LinearResult {
         }
     }
 
+    /// One line naming the condition and the trim, for exported files.
+    pub fn condition(&self) -> String {
+        format!(
+            "Mach {} at {} m (alpha {:.4} deg, elevator {:.4} deg, fer {:.4})",
+            self.mach,
+            self.altitude,
+            self.trim.alpha.to_degrees(),
+            self.trim.elevator.to_degrees(),
+            self.trim.fer,
+        )
+    }
+
+    /// The named view the exporters of [`crate::io::state_space`] take; `condition` is
+    /// [`LinearResult::condition`]'s text.
+    pub fn named<'a>(&'a self, condition: &'a str) -> crate::io::state_space::Named<'a> {
+        crate::io::state_space::Named {
+            a: &self.a,
+            b: &self.b,
+            c: &self.c,
+            d: &self.d,
+            states: &self.states,
+            inputs: &self.inputs,
+            outputs: &self.outputs,
+            condition,
+        }
+    }
+
     /// The mode-sensitivity view (Tables 4–5): each pole with its participation row.
     pub fn sensitivity(&self) -> Sensitivity {
         Sensitivity {
