@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use ahv::description::Description;
-use ahv::trim::{TrimSettings, trim};
+use ahv::trim::trim;
 use ahv::vehicle::{Options, Vehicle};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
@@ -21,11 +21,10 @@ fn trims(c: &mut Criterion) {
         },
     )
     .expect("default vehicle");
-    let s = TrimSettings::for_vehicle(&d);
     let mut group = c.benchmark_group("trim");
     group.sample_size(10);
     group.bench_function("one trim, Mach 8, 25 km, inviscid", |b| {
-        b.iter(|| trim(&v, black_box(8.0), 25_000.0, &v.omega, &s))
+        b.iter(|| trim(&v, black_box(8.0), 25_000.0))
     });
     let cells: Vec<(f64, f64)> = (0..13)
         .flat_map(|i| (0..10).map(move |k| (6.0 + 0.5 * i as f64, 22_000.0 + 1000.0 * k as f64)))
@@ -34,7 +33,7 @@ fn trims(c: &mut Criterion) {
         b.iter(|| {
             cells
                 .par_iter()
-                .map(|&(m, h)| trim(&v, m, h, &v.omega, &s).is_ok())
+                .map(|&(m, h)| trim(&v, m, h).is_ok())
                 .filter(|ok| *ok)
                 .count()
         })

@@ -5,20 +5,19 @@
 //! `cargo run --release -p ahv --example winged_cone`
 
 use ahv::linear::analyse;
-use ahv::trim::{TrimSettings, trim_at_speed};
+use ahv::model::Model;
+use ahv::trim::trim_at_speed;
 use ahv::winged_cone::WingedCone;
 
 fn main() -> Result<(), ahv::Error> {
     const FT: f64 = 0.3048;
-    let settings = TrimSettings {
-        alpha: (-0.2, 0.3),
-        elevator: (-0.5, 0.5),
-        fer: (0.0, 0.999),
-        tolerance: 1e-9,
-        max_iterations: 40,
-        length: WingedCone::CHORD,
-    };
-    let t = trim_at_speed(&WingedCone, 15_060.0 * FT, 110_000.0 * FT, &[], &settings)?;
+    // The trim bounds and the atmosphere are the model's own.
+    let t = trim_at_speed(
+        &WingedCone,
+        15_060.0 * FT,
+        110_000.0 * FT,
+        &WingedCone.trim_settings(),
+    )?;
     println!(
         "trim: α = {:.4} rad (published 0.0315), β = {:.3} (0.183), δe = {:.4} rad (−0.0066)",
         t.alpha, t.fer, t.elevator

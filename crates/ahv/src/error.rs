@@ -152,6 +152,12 @@ pub enum Error {
         /// Which result.
         quantity: &'static str,
     },
+    /// A model or method does not provide what was asked of it.
+    #[error("{what} is not provided")]
+    Unsupported {
+        /// What was asked.
+        what: &'static str,
+    },
     /// A file (database, fit, grid, mesh) cannot be read or does not hold what it should.
     #[error("{path}: {message}")]
     File {

@@ -453,6 +453,32 @@ pub struct FitVehicle {
     /// Generalised mass of the mode (kg): `η̈ = … + qSC_N/m_η`. 1 for ahv's mass-normalised
     /// modes; the paper preset takes the vehicle mass (its η normalisation is not stated).
     pub modal_mass_kg: f64,
+    /// The vehicle's trim bounds: elevator limit (rad), maximum fuel equivalence ratio and
+    /// the length scaling the Q̇ residual (m).
+    #[serde(default)]
+    pub limits: FitLimits,
+}
+
+/// The vehicle limits a fitted model trims within (besides its own box).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FitLimits {
+    /// Largest elevator deflection (rad).
+    pub elevator_rad: f64,
+    /// Largest fuel equivalence ratio.
+    pub max_fer: f64,
+    /// Length of the Q̇ residual scale (m).
+    pub length_m: f64,
+}
+
+impl Default for FitLimits {
+    /// ±20°, δT ≤ 1, 1 m.
+    fn default() -> Self {
+        FitLimits {
+            elevator_rad: 20f64.to_radians(),
+            max_fer: 1.0,
+            length_m: 1.0,
+        }
+    }
 }
 
 impl FitVehicle {
@@ -467,6 +493,14 @@ impl FitVehicle {
             omega_rad_s: omega,
             damping: d.structure.damping,
             modal_mass_kg: 1.0,
+            limits: {
+                let t = crate::trim::TrimSettings::for_vehicle(d);
+                FitLimits {
+                    elevator_rad: t.elevator.1,
+                    max_fer: t.fer.1,
+                    length_m: t.length,
+                }
+            },
         }
     }
 }
@@ -846,6 +880,40 @@ impl Model for FittedModel {
         1
     }
 
+    fn frequencies(&self) -> Vec<f64> {
+        vec![self.vehicle.omega_rad_s]
+    }
+
+    /// The vehicle's limits narrowed to the fit's box.
+    fn trim_settings(&self) -> crate::trim::TrimSettings {
+        let l = self.vehicle.limits;
+        FittedModel::trim_settings(
+            self,
+            crate::trim::TrimSettings {
+                elevator: (-l.elevator_rad, l.elevator_rad),
+                fer: (0.0, l.max_fer),
+                length: l.length_m,
+                ..crate::trim::TrimSettings::default()
+            },
+        )
+    }
+
+    /// Forces from the coefficients (eq. 38), C_T the fitted one.
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<crate::model::FlightOutputs> {
+        let ([cl, cd, _, ct, _], air) = self.state_coefficients(x, u)?;
+        let f = self.forces(x, u)?;
+        Ok(crate::model::FlightOutputs {
+            mach: x[index::V] / air.speed_of_sound,
+            dynamic_pressure: 0.5 * air.density * x[index::V] * x[index::V],
+            thrust: f.thrust,
+            lift: f.lift,
+            drag: f.drag,
+            moment: f.moment,
+            thrust_coefficient: ct,
+            lift_to_drag: cl / cd,
+        })
+    }
+
     fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
         let f = self.forces(x, u)?;
         let v = &self.vehicle;
@@ -976,7 +1044,7 @@ mod tests {
 mod model_tests {
     use super::*;
     use crate::database::{Evaluator, Grid};
-    use crate::trim::{TrimSettings, trim};
+    use crate::trim::trim;
     use crate::vehicle::{Options, Vehicle};
 
     #[test]
@@ -993,8 +1061,7 @@ mod model_tests {
         )
         .unwrap();
         // The grid is centred on the full model's trim: ±2.5° in α, ±3° in δe.
-        let s = TrimSettings::for_vehicle(&d);
-        let full = trim(&v, 8.0, 25_000.0, &v.omega, &s).unwrap();
+        let full = trim(&v, 8.0, 25_000.0).unwrap();
         let around = |c: f64, w: f64| vec![c - w, c, c + w];
         let grid = Grid {
             alpha: around(full.alpha, 2.5f64.to_radians()),
@@ -1018,7 +1085,7 @@ mod model_tests {
         )
         .unwrap();
         assert!(fits.iter().all(|f| f.re_fit_percent < 2.0), "{fits:?}");
-        let fitted = trim(&m, 8.0, 25_000.0, &v.omega, &m.trim_settings(s)).unwrap();
+        let fitted = trim(&m, 8.0, 25_000.0).unwrap();
         assert!(fitted.residual <= 1e-9);
         let rel = |a: f64, b: f64| (a / b - 1.0).abs();
         assert!(

@@ -5,7 +5,7 @@
 //! coupled [`crate::vehicle::Vehicle`]; a second vehicle (a curve-fit model) implements it
 //! too, so the analyses never know which vehicle they run on.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::scalar::Scalar;
 
 /// Indices of the rigid-body states.
@@ -24,7 +24,84 @@ pub mod index {
     pub const RIGID: usize = 5;
 }
 
-/// A longitudinal flight model.
+/// Bounds and settings of a trim.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimSettings {
+    /// α range (rad).
+    pub alpha: (f64, f64),
+    /// δe range (rad).
+    pub elevator: (f64, f64),
+    /// δT range.
+    pub fer: (f64, f64),
+    /// Scaled-residual tolerance.
+    pub tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+    /// Reference length for the Q̇ scale (m).
+    pub length: f64,
+}
+
+impl TrimSettings {
+    /// The vehicle's own limits: α in [−10°, 15°], |δe| ≤ `elevator.max_deflection`,
+    /// δT in [0, `engine.max_fer`], scaled residual 1e-9, 40 iterations, Q̇ scaled by L.
+    pub fn for_vehicle(d: &crate::description::Description) -> TrimSettings {
+        let limit = d.elevator.max_deflection.to_radians();
+        TrimSettings {
+            alpha: (-10f64.to_radians(), 15f64.to_radians()),
+            elevator: (-limit, limit),
+            fer: (0.0, d.engine.max_fer),
+            tolerance: 1e-9,
+            max_iterations: 40,
+            length: d.body.l,
+        }
+    }
+}
+
+impl Default for TrimSettings {
+    /// Generic bounds for a model that states none: α in [−10°, 15°], |δe| ≤ 20°, δT in
+    /// [0, 1], scaled residual 1e-9, 40 iterations, Q̇ scaled by 1 m.
+    fn default() -> Self {
+        TrimSettings {
+            alpha: (-10f64.to_radians(), 15f64.to_radians()),
+            elevator: (-20f64.to_radians(), 20f64.to_radians()),
+            fer: (0.0, 1.0),
+            tolerance: 1e-9,
+            max_iterations: 40,
+            length: 1.0,
+        }
+    }
+}
+
+/// What a flight model says of its state beyond ẋ, in SI with units in the JSON names.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FlightOutputs {
+    /// Mach number, in the model's own atmosphere.
+    pub mach: f64,
+    /// Dynamic pressure (Pa).
+    #[serde(rename = "dynamic_pressure_Pa")]
+    pub dynamic_pressure: f64,
+    /// Thrust along the body axis (N).
+    #[serde(rename = "thrust_N")]
+    pub thrust: f64,
+    /// Lift (N).
+    #[serde(rename = "lift_N")]
+    pub lift: f64,
+    /// Drag (N).
+    #[serde(rename = "drag_N")]
+    pub drag: f64,
+    /// Pitching moment about the c.g. (N·m).
+    #[serde(rename = "pitching_moment_N_m")]
+    pub moment: f64,
+    /// Thrust coefficient C_T.
+    #[serde(rename = "CT")]
+    pub thrust_coefficient: f64,
+    /// L/D.
+    pub lift_to_drag: f64,
+}
+
+/// A longitudinal flight model: ẋ, and what an analysis needs to know of the vehicle behind
+/// it — modal frequencies, trim bounds, its atmosphere, its outputs — so that the analyses
+/// never need to know which vehicle they run on.
 pub trait Model {
     /// Number of flexible modes n (the state has 5 + 2n entries).
     fn modes(&self) -> usize;
@@ -48,6 +125,35 @@ pub trait Model {
     /// Number of states, 5 + 2n.
     fn states(&self) -> usize {
         index::RIGID + 2 * self.modes()
+    }
+
+    /// Modal frequencies ω_i (rad/s), which scale the trim residuals η̈/ω_i². Default: 1.
+    fn frequencies(&self) -> Vec<f64> {
+        vec![1.0; self.modes()]
+    }
+
+    /// The model's trim bounds and settings. Default: [`TrimSettings::default`].
+    fn trim_settings(&self) -> TrimSettings {
+        TrimSettings::default()
+    }
+
+    /// Speed of sound (m/s) at altitude `h` (m) in the model's own atmosphere (Mach
+    /// numbers are converted with it). Default: the US Standard Atmosphere 1976.
+    ///
+    /// # Errors
+    /// An altitude outside the atmosphere.
+    fn speed_of_sound(&self, h: f64) -> Result<f64> {
+        Ok(crate::atmosphere::us76(h)?.speed_of_sound)
+    }
+
+    /// Forces, Mach, dynamic pressure, C_T and L/D at state `x` and controls `u`.
+    ///
+    /// # Errors
+    /// The model's validity errors; [`Error::Unsupported`] for a model that gives none.
+    fn outputs(&self, _x: &[f64], _u: &[f64; 2]) -> Result<FlightOutputs> {
+        Err(Error::Unsupported {
+            what: "flight outputs of this model",
+        })
     }
 }
 
@@ -148,6 +254,22 @@ pub struct FrozenRigid<'a, M>(pub &'a M);
 impl<M: Model> Model for FrozenRigid<'_, M> {
     fn modes(&self) -> usize {
         self.0.modes()
+    }
+
+    fn frequencies(&self) -> Vec<f64> {
+        self.0.frequencies()
+    }
+
+    fn trim_settings(&self) -> TrimSettings {
+        self.0.trim_settings()
+    }
+
+    fn speed_of_sound(&self, h: f64) -> Result<f64> {
+        self.0.speed_of_sound(h)
+    }
+
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<FlightOutputs> {
+        self.0.outputs(x, u)
     }
 
     fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {

@@ -9,42 +9,10 @@
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;
 
-use crate::atmosphere::{G0, us76};
+use crate::atmosphere::G0;
 use crate::error::{Error, Limit, Result, check};
+pub use crate::model::TrimSettings;
 use crate::model::{Model, index};
-
-/// Bounds and settings of a trim.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrimSettings {
-    /// α range (rad).
-    pub alpha: (f64, f64),
-    /// δe range (rad).
-    pub elevator: (f64, f64),
-    /// δT range.
-    pub fer: (f64, f64),
-    /// Scaled-residual tolerance.
-    pub tolerance: f64,
-    /// Iteration limit.
-    pub max_iterations: usize,
-    /// Reference length for the Q̇ scale (m).
-    pub length: f64,
-}
-
-impl TrimSettings {
-    /// The vehicle's own limits: α in [−10°, 15°], |δe| ≤ `elevator.max_deflection`,
-    /// δT in [0, `engine.max_fer`], scaled residual 1e-9, 40 iterations, Q̇ scaled by L.
-    pub fn for_vehicle(d: &crate::description::Description) -> TrimSettings {
-        let limit = d.elevator.max_deflection.to_radians();
-        TrimSettings {
-            alpha: (-10f64.to_radians(), 15f64.to_radians()),
-            elevator: (-limit, limit),
-            fer: (0.0, d.engine.max_fer),
-            tolerance: 1e-9,
-            max_iterations: 40,
-            length: d.body.l,
-        }
-    }
-}
 
 /// A trimmed level-flight condition. Serialises with units in the names, angles in degrees.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -73,30 +41,33 @@ pub struct Trim {
     pub iterations: usize,
 }
 
-/// Trims `model` at Mach `mach` and altitude `altitude` (m), `frequencies` the modal ω_i
-/// for the residual scale, starting from α = 3°, δe = 0, δT = 0.3 (clamped into the bounds)
+/// Trims `model` at Mach `mach` (in the model's atmosphere) and altitude `altitude` (m)
+/// within the model's own bounds ([`Model::trim_settings`]), the residuals scaled by its
+/// modal frequencies, starting from α = 3°, δe = 0, δT = 0.3 (clamped into the bounds)
 /// and, should that stall or the engine not run there, from four other guesses.
 ///
 /// # Errors
 /// Out-of-range flight conditions; [`Error::TrimNotFound`] naming the binding limit when the
 /// solution lies outside the bounds or the iteration stalls; model errors on the way.
-pub fn trim<M: Model>(
-    model: &M,
-    mach: f64,
-    altitude: f64,
-    frequencies: &[f64],
-    s: &TrimSettings,
-) -> Result<Trim> {
+pub fn trim<M: Model>(model: &M, mach: f64, altitude: f64) -> Result<Trim> {
+    trim_with(model, mach, altitude, &model.trim_settings())
+}
+
+/// [`trim`] within bounds `s` instead of the model's.
+///
+/// # Errors
+/// As [`trim`].
+pub fn trim_with<M: Model>(model: &M, mach: f64, altitude: f64, s: &TrimSettings) -> Result<Trim> {
     check("Mach number", mach, Limit::Above(1.0))?;
-    let v = mach * us76(altitude)?.speed_of_sound;
+    let v = mach * model.speed_of_sound(altitude)?;
+    let frequencies = model.frequencies();
     multi_start(model.modes(), mach, altitude, |start| {
-        solve(model, mach, v, altitude, frequencies, s, start)
+        solve(model, mach, v, altitude, &frequencies, s, start)
     })
 }
 
-/// [`trim`] at a given true airspeed `speed` (m/s) instead of a Mach number — for models
-/// with their own atmosphere (the Wang–Stengel winged cone); the returned `mach` is
-/// `speed` over the US 1976 speed of sound, for information.
+/// [`trim_with`] at a given true airspeed `speed` (m/s) instead of a Mach number; the
+/// returned `mach` is `speed` over the model's speed of sound.
 ///
 /// # Errors
 /// As [`trim`].
@@ -104,13 +75,13 @@ pub fn trim_at_speed<M: Model>(
     model: &M,
     speed: f64,
     altitude: f64,
-    frequencies: &[f64],
     s: &TrimSettings,
 ) -> Result<Trim> {
     check("trim speed (m/s)", speed, Limit::Above(0.0))?;
-    let mach = speed / us76(altitude)?.speed_of_sound;
+    let mach = speed / model.speed_of_sound(altitude)?;
+    let frequencies = model.frequencies();
     multi_start(model.modes(), mach, altitude, |start| {
-        solve(model, mach, speed, altitude, frequencies, s, start)
+        solve(model, mach, speed, altitude, &frequencies, s, start)
     })
 }
 
@@ -158,7 +129,7 @@ fn multi_start(
     first
 }
 
-/// [`trim`] starting from `start` (a neighbouring trim, for continuation along a sweep)
+/// [`trim_with`] starting from `start` (a neighbouring trim, for continuation along a sweep)
 /// instead of the default guess.
 ///
 /// # Errors
@@ -167,13 +138,12 @@ pub fn trim_from<M: Model>(
     model: &M,
     mach: f64,
     altitude: f64,
-    frequencies: &[f64],
     s: &TrimSettings,
     start: Option<&Trim>,
 ) -> Result<Trim> {
     check("Mach number", mach, Limit::Above(1.0))?;
-    let v = mach * us76(altitude)?.speed_of_sound;
-    solve(model, mach, v, altitude, frequencies, s, start)
+    let v = mach * model.speed_of_sound(altitude)?;
+    solve(model, mach, v, altitude, &model.frequencies(), s, start)
 }
 
 /// The Levenberg–Marquardt iteration at speed `v`.

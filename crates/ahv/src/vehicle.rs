@@ -320,6 +320,32 @@ impl Model for Vehicle {
     fn derivatives_f64(&self, x: &[f64], u: &[f64; 2]) -> Result<Vec<f64>> {
         self.derivatives_with(x, u, true)
     }
+
+    fn frequencies(&self) -> Vec<f64> {
+        self.omega.clone()
+    }
+
+    /// The vehicle file's limits ([`crate::trim::TrimSettings::for_vehicle`]).
+    fn trim_settings(&self) -> crate::trim::TrimSettings {
+        crate::trim::TrimSettings::for_vehicle(&self.description)
+    }
+
+    /// The forces of [`Vehicle::forces`] and the engine's C_T.
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<crate::model::FlightOutputs> {
+        use crate::model::index::{H, V};
+        let f = self.forces(x, u)?;
+        let air = crate::atmosphere::us76(x[H])?;
+        Ok(crate::model::FlightOutputs {
+            mach: x[V] / air.speed_of_sound,
+            dynamic_pressure: 0.5 * air.density * x[V] * x[V],
+            thrust: f.thrust,
+            lift: f.lift,
+            drag: f.drag,
+            moment: f.moment,
+            thrust_coefficient: self.engine_at(&self.engine, x, u[1])?.ct,
+            lift_to_drag: f.lift / f.drag,
+        })
+    }
 }
 
 impl Vehicle {
@@ -419,7 +445,7 @@ mod tests {
 mod trim_tests {
     use super::*;
     use crate::dynamics::{Method, simulate};
-    use crate::trim::{TrimSettings, trim};
+    use crate::trim::trim;
 
     #[test]
     fn the_default_vehicle_trims_at_mach_8_and_25_km_and_stays_there() {
@@ -432,7 +458,7 @@ mod trim_tests {
             },
         )
         .unwrap();
-        let t = trim(&v, 8.0, 25_000.0, &v.omega, &TrimSettings::for_vehicle(&d)).unwrap();
+        let t = trim(&v, 8.0, 25_000.0).unwrap();
         assert!(t.residual <= 1e-9);
         assert!(t.alpha > 0.0 && t.fer > 0.0 && t.fer < 1.0, "{t:?}");
         // A steady state at trim stays put (10 s, RK4).

@@ -101,9 +101,56 @@ impl WingedCone {
     }
 }
 
+impl WingedCone {
+    /// Speed of sound of the source's fit (m/s), a = 8.99e-9 h² − 9.16e-4 h + 996 ft/s.
+    fn sound(h: f64) -> f64 {
+        let hf = h / FT;
+        (8.99e-9 * hf * hf - 9.16e-4 * hf + 996.0) * FT
+    }
+}
+
 impl Model for WingedCone {
     fn modes(&self) -> usize {
         0
+    }
+
+    /// α in [−0.2, 0.3] rad, |δe| ≤ 0.5 rad, β in [0, 0.999] (the thrust fit holds below
+    /// 1), Q̇ scaled by the chord.
+    fn trim_settings(&self) -> crate::trim::TrimSettings {
+        crate::trim::TrimSettings {
+            alpha: (-0.2, 0.3),
+            elevator: (-0.5, 0.5),
+            fer: (0.0, 0.999),
+            length: Self::CHORD,
+            ..crate::trim::TrimSettings::default()
+        }
+    }
+
+    /// The source's own fit, so that a Mach number means what it means in the source.
+    fn speed_of_sound(&self, h: f64) -> Result<f64> {
+        check(
+            "winged-cone altitude (m)",
+            h,
+            Limit::Within(0.0, 150_000.0 * FT),
+        )?;
+        Ok(Self::sound(h))
+    }
+
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<crate::model::FlightOutputs> {
+        use index::*;
+        let f = self.forces(x, u)?;
+        let rho = 0.00238 * (-x[H] / FT / 24_000.0).exp() * SLUG / (FT * FT * FT);
+        let q = 0.5 * rho * x[V] * x[V];
+        Ok(crate::model::FlightOutputs {
+            mach: x[V] / Self::sound(x[H]),
+            dynamic_pressure: q,
+            thrust: f.thrust,
+            lift: f.lift,
+            drag: f.drag,
+            moment: f.moment,
+            thrust_coefficient: f.thrust / (q * Self::AREA),
+            lift_to_drag: f.lift / f.drag,
+        })
     }
 
     fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
@@ -142,8 +189,7 @@ mod tests {
         // α = 0.0315 rad, β = 0.183, δe = −0.0066 rad (three digits). Tolerances: α 2 %,
         // β and δe 10 % (literature §4.1: the exact balance is α 0.0312, β 0.176,
         // δe −0.0070).
-        let t =
-            trim_at_speed(&WingedCone, 15_060.0 * FT, 110_000.0 * FT, &[], &settings()).unwrap();
+        let t = trim_at_speed(&WingedCone, 15_060.0 * FT, 110_000.0 * FT, &settings()).unwrap();
         assert!(t.residual <= 1e-9);
         assert!((t.alpha / 0.0315 - 1.0).abs() < 0.02, "α {}", t.alpha);
         assert!((t.fer / 0.183 - 1.0).abs() < 0.10, "β {}", t.fer);
@@ -152,6 +198,30 @@ mod tests {
             "δe {}",
             t.elevator
         );
+    }
+
+    #[test]
+    fn the_generic_analyses_run_on_it_with_its_own_bounds_and_atmosphere() {
+        // A Mach number in the source's own speed-of-sound fit gives the published speed's
+        // trim, with the model's trim bounds: the analyses need nothing of the vehicle.
+        let h = 110_000.0 * FT;
+        let mach = 15_060.0 * FT / WingedCone.speed_of_sound(h).unwrap();
+        assert!((mach - 15.0).abs() < 0.01, "Mach {mach}");
+        let by_mach = crate::trim::trim(&WingedCone, mach, h).unwrap();
+        let by_speed = trim_at_speed(&WingedCone, 15_060.0 * FT, h, &settings()).unwrap();
+        assert!((by_mach.alpha - by_speed.alpha).abs() < 1e-9);
+        let out = WingedCone
+            .outputs(&by_mach.state, &[by_mach.elevator, by_mach.fer])
+            .unwrap();
+        assert!((out.mach - mach).abs() < 1e-12);
+        // Level flight: thrust balances drag to within the flight-path terms.
+        assert!(out.lift_to_drag > 1.0 && out.thrust > 0.0);
+        let a = crate::linear::analyse(
+            &WingedCone,
+            &by_mach.state,
+            &[by_mach.elevator, by_mach.fer],
+        );
+        assert_eq!(a.unwrap().modes.len(), 5);
     }
 
     #[test]
@@ -177,7 +247,7 @@ mod tests {
                 ))
             }
         }
-        let t = trim_at_speed(&Flat, 15_060.0 * FT, 110_000.0 * FT, &[], &settings()).unwrap();
+        let t = trim_at_speed(&Flat, 15_060.0 * FT, 110_000.0 * FT, &settings()).unwrap();
         assert!(t.alpha / 0.0315 - 1.0 > 0.2, "α {}", t.alpha);
     }
 }

@@ -265,7 +265,7 @@ fn pitch_stiffness_at_the_upper_forebody_grazing_angle_is_two_sided() {
     let d = Description::default_vehicle();
     let angles = PanelAngles::new(&Geometry::new(&d).unwrap());
     let v = Vehicle::new(&d, Options::default()).unwrap();
-    let t = trim(&v, 8.0, 25_000.0, &v.omega, &TrimSettings::for_vehicle(&d)).unwrap();
+    let t = trim(&v, 8.0, 25_000.0).unwrap();
     let graze = angles
         .grazing_alpha((-0.2, 0.3))
         .into_iter()
@@ -311,8 +311,8 @@ fn design_point_poles_move_smoothly_with_altitude() {
     let mut rows: Vec<Vec<(f64, f64)>> = Vec::new();
     for i in 0..=60 {
         let h = 22_000.0 + 100.0 * i as f64;
-        let t = trim_from(&v, 8.0, h, &v.omega, &s, previous.as_ref())
-            .or_else(|_| trim(&v, 8.0, h, &v.omega, &s))
+        let t = trim_from(&v, 8.0, h, &s, previous.as_ref())
+            .or_else(|_| trim(&v, 8.0, h))
             .unwrap();
         let ss = linearize(&v, &t.state, &[t.elevator, t.fer], &[]).unwrap();
         let mut poles: Vec<(f64, f64)> = modes(&ss.a)

@@ -519,7 +519,7 @@ pub fn analyse<M: Model>(model: &M, x: &[f64], u: &[f64; 2]) -> Result<Analysis>
 mod vehicle_tests {
     use super::*;
     use crate::description::Description;
-    use crate::trim::{TrimSettings, trim};
+    use crate::trim::trim;
     use crate::vehicle::{Options, Vehicle};
 
     #[test]
@@ -533,7 +533,7 @@ mod vehicle_tests {
             },
         )
         .unwrap();
-        let t = trim(&v, 8.0, 25_000.0, &v.omega, &TrimSettings::for_vehicle(&d)).unwrap();
+        let t = trim(&v, 8.0, 25_000.0).unwrap();
         let a = analyse(&v, &t.state, &[t.elevator, t.fer]).unwrap();
         assert!(a.derivative_check < 1e-6, "{}", a.derivative_check);
         let of = |k: ModeKind| -> Vec<&Mode> { a.modes.iter().filter(|m| m.kind == k).collect() };

@@ -12,7 +12,7 @@ use crate::io::database::{COLUMNS, FORMAT, GridFile, Samples, Sidecar};
 use crate::io::fit::{COEFFICIENTS, FitFile, PAPER_RE, Quality, SYMBOLS, variables};
 use crate::structure::Beam;
 use crate::study::{Progress, command};
-use crate::trim::{TrimSettings, trim};
+use crate::trim::trim;
 use crate::vehicle::{Options, Vehicle};
 
 /// Which grid a database covers.
@@ -88,8 +88,7 @@ impl DatabaseRequest {
                     *levels as f64,
                     crate::error::Limit::Within(2.0, 9.0),
                 )?;
-                let s = TrimSettings::for_vehicle(d);
-                let t = trim(&v, *mach, self.altitude, &v.omega, &s)?;
+                let t = trim(&v, *mach, self.altitude)?;
                 Grid::around_trim(&t, *levels)
             }
             GridChoice::Given(g) => g.clone(),

@@ -229,14 +229,8 @@ pub struct SensitivityMode {
     pub participation: Vec<f64>,
 }
 
-fn analysis_on(
-    m: &AnyModel,
-    d: &Description,
-    mach: f64,
-    altitude: f64,
-    physics: &Physics,
-) -> Result<LinearResult> {
-    let t = trim(m, mach, altitude, &m.omega(), &m.trim_settings(d))?;
+fn analysis_on(m: &AnyModel, mach: f64, altitude: f64, physics: &Physics) -> Result<LinearResult> {
+    let t = trim(m, mach, altitude)?;
     let a = analyse(m, &t.state, &[t.elevator, t.fer])?;
     Ok(LinearResult::from_analysis(mach, altitude, t, &a, physics))
 }
@@ -249,7 +243,7 @@ impl LinearRequest {
     /// eigen-decomposition.
     pub fn run(&self, d: &Description) -> Result<LinearResult> {
         let m = AnyModel::new(d, &self.physics)?;
-        analysis_on(&m, d, self.mach, self.altitude, &self.physics)
+        analysis_on(&m, self.mach, self.altitude, &self.physics)
     }
 
     /// The equivalent `ahv <verb>` command (`linearize` or `sensitivity`).
@@ -344,7 +338,7 @@ impl PoleZeroRequest {
                 (
                     mach,
                     altitude,
-                    analysis_on(&m, d, mach, altitude, &self.physics),
+                    analysis_on(&m, mach, altitude, &self.physics),
                 )
             })
             .collect();

@@ -19,6 +19,7 @@ use crate::linear::{
     Output, StateSpace, TransferFunction, analyse, frequency_response, time_response,
     transfer_function,
 };
+use crate::model::Model;
 use crate::study::linear::LinearResult;
 use crate::study::{AnyModel, Physics};
 use crate::trim::trim;
@@ -256,15 +257,15 @@ impl OpenLoopRequest {
     /// duration.
     pub fn run(&self, d: &Description) -> Result<OpenLoop> {
         let m = AnyModel::new(d, &self.physics)?;
-        let settings = m.trim_settings(d);
-        let t = trim(&m, self.mach, self.altitude, &m.omega(), &settings)?;
+        let settings = m.trim_settings();
+        let t = trim(&m, self.mach, self.altitude)?;
         let u = [t.elevator, t.fer];
         let analysis = analyse(&m, &t.state, &u)?;
         let ss: &StateSpace = &analysis.state_space;
         let air = us76(self.altitude)?;
         let speed = t.state[0];
         let q = 0.5 * air.density * speed * speed;
-        let lift_to_drag = m.lift_to_drag(&t.state, &u)?;
+        let lift_to_drag = m.outputs(&t.state, &u)?.lift_to_drag;
 
         let deg = f64::to_degrees;
         let mut margins = vec![
@@ -459,7 +460,7 @@ impl OpenLoopRequest {
             .filter(|p| p.kind == "short period")
             .map(|p| p.frequency_rad_s)
             .reduce(f64::max);
-        let bending_separation = match (m.omega().first(), sp) {
+        let bending_separation = match (m.frequencies().first(), sp) {
             (Some(w), Some(s)) if s > 0.0 => Some(w / s),
             _ => None,
         };

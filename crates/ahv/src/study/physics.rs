@@ -8,7 +8,7 @@ use serde::ser::SerializeMap;
 use crate::description::Description;
 use crate::error::{Error, Limit, Result};
 use crate::fit::FittedModel;
-use crate::model::Model;
+use crate::model::{FlightOutputs, Model};
 use crate::scalar::Scalar;
 use crate::trim::TrimSettings;
 use crate::vehicle::{Options, Vehicle};
@@ -194,52 +194,6 @@ impl AnyModel {
             v.engine = v.engine.without_operating_limits();
         }
     }
-
-    /// Modal frequencies (rad/s).
-    pub fn omega(&self) -> Vec<f64> {
-        match self {
-            AnyModel::Full(v) => v.omega.clone(),
-            AnyModel::Fitted(f) => vec![f.vehicle.omega_rad_s],
-        }
-    }
-
-    /// The vehicle's trim bounds, narrowed to a fitted model's box.
-    pub fn trim_settings(&self, d: &Description) -> TrimSettings {
-        let s = TrimSettings::for_vehicle(d);
-        match self {
-            AnyModel::Full(_) => s,
-            AnyModel::Fitted(f) => f.trim_settings(s),
-        }
-    }
-
-    /// Thrust coefficient at state `x` and controls `u` (the engine alone on the full
-    /// physics).
-    ///
-    /// # Errors
-    /// The model's validity errors at `(x, u)`.
-    pub fn ct(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
-        match self {
-            AnyModel::Full(v) => Ok(v.engine_at(&v.engine, x, u[1])?.ct),
-            AnyModel::Fitted(f) => Ok(f.state_coefficients(x, u)?.0[3]),
-        }
-    }
-
-    /// Lift-to-drag ratio at state `x` and controls `u`.
-    ///
-    /// # Errors
-    /// The model's validity errors at `(x, u)`.
-    pub fn lift_to_drag(&self, x: &[f64], u: &[f64; 2]) -> Result<f64> {
-        match self {
-            AnyModel::Full(v) => {
-                let f = v.forces(x, u)?;
-                Ok(f.lift / f.drag)
-            }
-            AnyModel::Fitted(f) => {
-                let (c, _) = f.state_coefficients(x, u)?;
-                Ok(c[0] / c[1])
-            }
-        }
-    }
 }
 
 impl Model for AnyModel {
@@ -261,6 +215,27 @@ impl Model for AnyModel {
         match self {
             AnyModel::Full(v) => v.derivatives_f64(x, u),
             AnyModel::Fitted(f) => f.derivatives_f64(x, u),
+        }
+    }
+
+    fn frequencies(&self) -> Vec<f64> {
+        match self {
+            AnyModel::Full(v) => v.frequencies(),
+            AnyModel::Fitted(f) => f.frequencies(),
+        }
+    }
+
+    fn trim_settings(&self) -> TrimSettings {
+        match self {
+            AnyModel::Full(v) => v.trim_settings(),
+            AnyModel::Fitted(f) => Model::trim_settings(f.as_ref()),
+        }
+    }
+
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<FlightOutputs> {
+        match self {
+            AnyModel::Full(v) => v.outputs(x, u),
+            AnyModel::Fitted(f) => f.outputs(x, u),
         }
     }
 }

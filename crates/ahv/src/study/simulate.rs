@@ -110,13 +110,7 @@ impl SimulationRequest {
         x0[4] = self.altitude;
         let (mut de0, mut fer) = (self.elevator, self.fer);
         if self.from_trim {
-            let t = trim(
-                &m,
-                self.mach,
-                self.altitude,
-                &m.omega(),
-                &m.trim_settings(d),
-            )?;
+            let t = trim(&m, self.mach, self.altitude)?;
             x0.clone_from(&t.state);
             de0 = t.elevator;
             fer = t.fer;
@@ -165,7 +159,7 @@ impl SimulationRequest {
                     eta: x[5..5 + n].to_vec(),
                     eta_dot: x[5 + n..5 + 2 * n].to_vec(),
                     elevator: elevator(t),
-                    ct: m.ct(x, &[elevator(t), fer])?,
+                    ct: m.outputs(x, &[elevator(t), fer])?.thrust_coefficient,
                 })
             })
             .collect::<Result<Vec<Sample>>>()?;

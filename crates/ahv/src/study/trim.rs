@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::description::Description;
 use crate::error::{Error, Result};
+use crate::model::Model;
 use crate::study::{AnyModel, Physics, check_count, command, sweep_text};
 use crate::trim::{Trim, trim};
 
@@ -39,7 +40,7 @@ impl TrimRequest {
     /// An invalid model or condition; [`Error::TrimNotFound`] where it does not trim.
     pub fn run(&self, d: &Description) -> Result<TrimResult> {
         let m = AnyModel::new(d, &self.physics)?;
-        trim_on(&m, d, self.mach, self.altitude, &self.physics)
+        trim_on(&m, self.mach, self.altitude, &self.physics)
     }
 
     /// The equivalent `ahv` command.
@@ -56,15 +57,9 @@ impl TrimRequest {
     }
 }
 
-fn trim_on(
-    m: &AnyModel,
-    d: &Description,
-    mach: f64,
-    altitude: f64,
-    physics: &Physics,
-) -> Result<TrimResult> {
-    let t = trim(m, mach, altitude, &m.omega(), &m.trim_settings(d))?;
-    let lift_to_drag = m.lift_to_drag(&t.state, &[t.elevator, t.fer])?;
+fn trim_on(m: &AnyModel, mach: f64, altitude: f64, physics: &Physics) -> Result<TrimResult> {
+    let t = trim(m, mach, altitude)?;
+    let lift_to_drag = m.outputs(&t.state, &[t.elevator, t.fer])?.lift_to_drag;
     Ok(TrimResult {
         trim: t,
         lift_to_drag,
@@ -150,7 +145,7 @@ impl TrimMapRequest {
             .collect();
         let cells = grid
             .par_iter()
-            .map(|&(h, mach)| cell(trim_on(&m, d, mach, h, &self.physics), mach, h))
+            .map(|&(h, mach)| cell(trim_on(&m, mach, h, &self.physics), mach, h))
             .collect();
         Ok(TrimMap {
             machs: self.machs.clone(),
