@@ -33,7 +33,7 @@ fn database(c: &mut Criterion) {
     let rows = e.grid(&grid, &|| {}).expect("Table 3");
     let inputs: Vec<[f64; 6]> = rows.iter().map(|r| r.point.to_array()).collect();
     let outputs: Vec<[Option<f64>; 5]> = rows.iter().map(|r| r.outputs()).collect();
-    let vehicle = FitVehicle::from_description(&d, v.omega[0]);
+    let vehicle = FitVehicle::from_description(&d, v.omega()[0]);
     group.bench_function("fit C_L, C_D, C_M, C_T, C_N of Table 3", |b| {
         b.iter(|| {
             fit_model(

@@ -333,12 +333,12 @@ impl<'a> Evaluator<'a> {
         let air = us76(altitude)?;
         check(
             "vehicle modes for a database",
-            vehicle.options.modes as f64,
+            vehicle.options().modes as f64,
             Limit::AtLeast(1.0),
         )?;
         Ok(Evaluator {
             vehicle,
-            engine: vehicle.engine.without_operating_limits(),
+            engine: vehicle.engine().without_operating_limits(),
             altitude,
             speed_of_sound: air.speed_of_sound,
             density: air.density,
@@ -346,7 +346,7 @@ impl<'a> Evaluator<'a> {
     }
 
     fn state(&self, p: &Point) -> Vec<f64> {
-        let n = self.vehicle.options.modes;
+        let n = self.vehicle.options().modes;
         let mut x = vec![0.0; index::RIGID + 2 * n];
         x[index::V] = p.mach * self.speed_of_sound;
         x[index::ALPHA] = p.alpha;
@@ -382,7 +382,11 @@ impl<'a> Evaluator<'a> {
         let (ct, engine, status) = match self.vehicle.engine_with_modes(&self.engine, &x, p.fer) {
             Ok((e, modal)) => {
                 let q = 0.5 * self.density * x[index::V] * x[index::V];
-                let status = if !self.vehicle.engine.within_operating_limits(q, e.mass_flow) {
+                let status = if !self
+                    .vehicle
+                    .engine()
+                    .within_operating_limits(q, e.mass_flow)
+                {
                     RowStatus::OutsideEnvelope
                 } else if e.status == EngineStatus::ShockIngestion {
                     RowStatus::ShockIngestion

@@ -1080,7 +1080,7 @@ mod model_tests {
         let (m, fits) = fit_model(
             &inputs,
             &outputs,
-            FitVehicle::from_description(&d, v.omega[0]),
+            FitVehicle::from_description(&d, v.omega()[0]),
             &FitSettings::default(),
         )
         .unwrap();

@@ -57,19 +57,19 @@ impl Default for Options {
 #[derive(Debug, Clone)]
 pub struct Vehicle {
     /// The description it was built from.
-    pub description: Description,
+    description: Description,
     /// Panel aerodynamics.
-    pub aero: AeroModel,
+    aero: AeroModel,
     /// The scramjet.
-    pub engine: Engine,
+    engine: Engine,
     /// The beam.
-    pub beam: Beam,
+    beam: Beam,
     /// Mass, c.g. and pitch inertia, from the same distribution as the beam's modes.
-    pub mass: MassProperties,
+    mass: MassProperties,
     /// Modal frequencies at the structural temperature (rad/s).
-    pub omega: Vec<f64>,
+    omega: Vec<f64>,
     /// Assembly options.
-    pub options: Options,
+    options: Options,
     thermal: ThermalModel,
     /// φ̂_i at every mesh panel's station, one row per mode.
     mode_values: Vec<Vec<f64>>,
@@ -124,6 +124,58 @@ impl Vehicle {
                 .with_fixed_wall(options.structure_temperature),
             options,
         })
+    }
+
+    /// The description it was built from.
+    pub fn description(&self) -> &Description {
+        &self.description
+    }
+
+    /// The panel aerodynamics.
+    pub fn aero(&self) -> &AeroModel {
+        &self.aero
+    }
+
+    /// The scramjet.
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+
+    /// The fuselage beam.
+    pub fn beam(&self) -> &Beam {
+        &self.beam
+    }
+
+    /// Mass, c.g. and pitch inertia.
+    pub fn mass(&self) -> &MassProperties {
+        &self.mass
+    }
+
+    /// Modal frequencies at the structural temperature (rad/s).
+    pub fn omega(&self) -> &[f64] {
+        &self.omega
+    }
+
+    /// How it was assembled.
+    pub fn options(&self) -> Options {
+        self.options
+    }
+
+    /// The same vehicle with every modal frequency scaled so that the first is `omega`
+    /// (rad/s): the paper's low-frequency structure of Table 5.
+    pub fn with_first_mode(mut self, omega: f64) -> Vehicle {
+        if let Some(&w0) = self.omega.first() {
+            let k = omega / w0;
+            self.omega.iter_mut().for_each(|w| *w *= k);
+        }
+        self
+    }
+
+    /// The same vehicle with the engine's operating limits (dynamic pressure, mass flow)
+    /// lifted ([`Engine::without_operating_limits`]).
+    pub fn without_engine_limits(mut self) -> Vehicle {
+        self.engine = self.engine.without_operating_limits();
+        self
     }
 
     /// Forces and moment at state `x` and controls `u`.

@@ -136,7 +136,7 @@ fn random_vehicles_and_states_give_finite_derivatives_or_typed_errors() {
                     },
                 )
                 .map_err(|e| TestCaseError::fail(e.to_string()))?;
-                let n = if v.options.viscous {
+                let n = if v.options().viscous {
                     states / 10
                 } else {
                     states

@@ -177,7 +177,9 @@ fn exact_jacobians_agree_with_central_differences_over_the_envelope() {
     let vehicles: Vec<Vehicle> = [(1, false), (2, false), (1, true)]
         .into_iter()
         .map(|(modes, viscous)| {
-            let mut v = Vehicle::new(
+            // The engine's q and ṁ limits are validity checks, not physics: lift them so
+            // that more states are evaluated.
+            Vehicle::new(
                 &d,
                 Options {
                     modes,
@@ -185,11 +187,8 @@ fn exact_jacobians_agree_with_central_differences_over_the_envelope() {
                     ..Options::default()
                 },
             )
-            .unwrap();
-            // The engine's q and ṁ limits are validity checks, not physics: lift them so
-            // that more states are evaluated.
-            v.engine = v.engine.without_operating_limits();
-            v
+            .unwrap()
+            .without_engine_limits()
         })
         .collect();
     let results: Vec<(Kind, bool, Result<f64, String>)> = (0..states)
@@ -199,11 +198,11 @@ fn exact_jacobians_agree_with_central_differences_over_the_envelope() {
             // One in four viscous; kinds in turn.
             let v = &vehicles[if k % 4 == 3 { 2 } else { (k % 2) as usize }];
             let kind = [Kind::Free, Kind::BodyGrazing, Kind::ElevatorGrazing][(k % 3) as usize];
-            let (x, u) = state(&mut rng, &angles, v.options.modes, kind);
+            let (x, u) = state(&mut rng, &angles, v.options().modes, kind);
             let r = match disagreement(v, &x, &u) {
                 Ok(e) if e > 1e-6 => Err(format!(
                     "x {x:?} u {u:?} ({kind:?}, viscous {}): disagreement {e:.2e}",
-                    v.options.viscous
+                    v.options().viscous
                 )),
                 Ok(e) => Ok(e),
                 // A NaN guard or a solver failure is a defect, not a state to skip.
@@ -212,7 +211,7 @@ fn exact_jacobians_agree_with_central_differences_over_the_envelope() {
                 }
                 Err(e) => Err(format!("skip: {e}")),
             };
-            (kind, v.options.viscous, r)
+            (kind, v.options().viscous, r)
         })
         .collect();
     let failures: Vec<&String> = results
@@ -302,9 +301,10 @@ fn pitch_stiffness_at_the_upper_forebody_grazing_angle_is_two_sided() {
 #[test]
 fn design_point_poles_move_smoothly_with_altitude() {
     let d = Description::default_vehicle();
-    let mut v = Vehicle::new(&d, Options::default()).unwrap();
     // Mach 8 below 23.5 km is above the engine's 150 kPa limit (as in the report's sweep).
-    v.engine = v.engine.without_operating_limits();
+    let v = Vehicle::new(&d, Options::default())
+        .unwrap()
+        .without_engine_limits();
     let s = TrimSettings::for_vehicle(&d);
     let mut previous: Option<Trim> = None;
     // Each row: the poles with imaginary part ≥ 0, in the order of the first row.

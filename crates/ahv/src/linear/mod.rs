@@ -555,7 +555,7 @@ mod vehicle_tests {
         assert!(alt[0].frequency < ph[0].frequency);
         let ae = of(ModeKind::Aeroelastic);
         assert_eq!(ae.len(), 2);
-        assert!((ae[0].frequency / v.omega[0] - 1.0).abs() < 0.1 && ae[0].damping > 0.0);
+        assert!((ae[0].frequency / v.omega()[0] - 1.0).abs() < 0.1 && ae[0].damping > 0.0);
         // A right-half-plane zero from δe to γ, and γ's zero at the origin.
         assert!(
             a.elevator_to_flight_path

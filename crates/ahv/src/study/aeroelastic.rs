@@ -125,13 +125,13 @@ impl ResponseRequest {
                     },
                 )?;
                 let engine = |alpha: f64, eta: &[f64]| {
-                    v.engine.evaluate(
+                    v.engine().evaluate(
                         mach,
                         air.pressure,
                         air.temperature,
                         alpha,
                         self.fer,
-                        v.beam.section_rotation(0.0, eta),
+                        v.beam().section_rotation(0.0, eta),
                     )
                 };
                 let ct = tr
@@ -146,7 +146,7 @@ impl ResponseRequest {
                     time_s: tr.time,
                     ct,
                     undisturbed,
-                    options: v.options,
+                    options: v.options(),
                 })
             })
             .collect()
@@ -283,7 +283,7 @@ impl DivergenceRequest {
             altitude_m: self.altitude,
             divergence_mach,
             rows,
-            options: v.options,
+            options: v.options(),
         })
     }
 

@@ -297,7 +297,7 @@ impl OpenLoopRequest {
             ),
         ];
         if let AnyModel::Full(v) = &m {
-            let (qlo, qhi) = v.engine.dynamic_pressure_range();
+            let (qlo, qhi) = v.engine().dynamic_pressure_range();
             let near = if q - qlo < qhi - q { qlo } else { qhi };
             margins.push(margin(
                 "dynamic pressure (Pa)",
@@ -305,7 +305,7 @@ impl OpenLoopRequest {
                 near,
                 "engine operating range",
             ));
-            let runs_at = |x: &[f64], fer: f64| v.engine_at(&v.engine, x, fer).is_ok();
+            let runs_at = |x: &[f64], fer: f64| v.engine_at(v.engine(), x, fer).is_ok();
             // δT up to thermal choking (or the maximum), at the trim state.
             let fer_fails = first_failure(t.fer, settings.fer.1, |f| runs_at(&t.state, f));
             if let Some(f) = fer_fails {

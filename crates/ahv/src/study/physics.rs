@@ -154,8 +154,24 @@ impl AnyModel {
     /// An invalid vehicle or options; a fitted model asked for more than one mode; a first
     /// mode frequency that is not positive.
     pub fn new(d: &Description, p: &Physics) -> Result<AnyModel> {
-        let mut m = match &p.source {
-            Source::Full => AnyModel::Full(Box::new(Vehicle::new(d, p.options)?)),
+        let first_mode = match p.first_mode_hz {
+            Some(hz) => {
+                crate::error::check("first bending mode (Hz)", hz, Limit::Within(1e-3, 1e3))?;
+                Some(hz * std::f64::consts::TAU)
+            }
+            None => None,
+        };
+        Ok(match &p.source {
+            Source::Full => {
+                let mut v = Vehicle::new(d, p.options)?;
+                if let Some(w) = first_mode {
+                    v = v.with_first_mode(w);
+                }
+                if !p.engine_limits {
+                    v = v.without_engine_limits();
+                }
+                AnyModel::Full(Box::new(v))
+            }
             Source::Fitted { model, .. } => {
                 if p.options.modes != 1 {
                     return Err(Error::OutOfRange {
@@ -166,33 +182,12 @@ impl AnyModel {
                 }
                 let mut f = model.clone();
                 f.gravity = p.options.gravity;
+                if let Some(w) = first_mode {
+                    f.vehicle.omega_rad_s = w;
+                }
                 AnyModel::Fitted(f)
             }
-        };
-        if let Some(hz) = p.first_mode_hz {
-            crate::error::check("first bending mode (Hz)", hz, Limit::Within(1e-3, 1e3))?;
-            m.scale_first_mode(hz * std::f64::consts::TAU);
-        }
-        if !p.engine_limits {
-            m.lift_engine_limits();
-        }
-        Ok(m)
-    }
-
-    fn scale_first_mode(&mut self, omega: f64) {
-        match self {
-            AnyModel::Full(v) => {
-                let k = omega / v.omega[0];
-                v.omega.iter_mut().for_each(|w| *w *= k);
-            }
-            AnyModel::Fitted(f) => f.vehicle.omega_rad_s = omega,
-        }
-    }
-
-    fn lift_engine_limits(&mut self) {
-        if let AnyModel::Full(v) = self {
-            v.engine = v.engine.without_operating_limits();
-        }
+        })
     }
 }
 
