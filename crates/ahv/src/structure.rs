@@ -47,7 +47,11 @@ pub const E_37: f64 = 6.0822e10;
 /// Slope of paper eq. 30 (Pa per °C).
 pub const E_SLOPE: f64 = 1.6422e10 / 463.0;
 
-/// Young's modulus of paper eq. 30 at `celsius` (Pa).
+/// Kelvin of 0 °C.
+pub const ZERO_CELSIUS: f64 = 273.15;
+
+/// Young's modulus of paper eq. 30 at `celsius` (Pa). The paper writes eq. 30 in °C; every
+/// other temperature of the library is in kelvin ([`Beam::frequencies`] converts).
 ///
 /// # Errors
 /// [`Error::OutOfRange`] where eq. 30 gives E ≤ 0 (above 1751 °C) or below −273.15 °C.
@@ -210,7 +214,7 @@ pub struct Beam {
     pub mass_per_length: f64,
     /// EI/m̄ at the reference temperature (m⁴/s²).
     pub stiffness_ratio: f64,
-    /// Reference temperature (°C).
+    /// Reference temperature (K), where the modes were computed.
     pub reference_temperature: f64,
     /// Modal damping ratio ζ.
     pub damping: f64,
@@ -240,17 +244,19 @@ impl Beam {
             length: dist.length,
             mass_per_length: dist.mean_line_density(),
             stiffness_ratio: ei,
-            reference_temperature: d.structure.reference_temperature,
+            // The vehicle file gives it in °C, as the paper does.
+            reference_temperature: d.structure.reference_temperature + ZERO_CELSIUS,
             damping: d.structure.damping,
             omega_reference: omega,
         })
     }
-    /// ω_i (rad/s) at structural temperature `celsius` (eq. 29–30).
+    /// ω_i (rad/s) at structural temperature `kelvin` (eq. 29–30).
     ///
     /// # Errors
     /// As [`youngs_modulus`].
-    pub fn frequencies(&self, celsius: f64) -> Result<Vec<f64>> {
-        let ratio = (youngs_modulus(celsius)? / youngs_modulus(self.reference_temperature)?).sqrt();
+    pub fn frequencies(&self, kelvin: f64) -> Result<Vec<f64>> {
+        let e = |k: f64| youngs_modulus(k - ZERO_CELSIUS);
+        let ratio = (e(kelvin)? / e(self.reference_temperature)?).sqrt();
         Ok(self.omega_reference.iter().map(|w| w * ratio).collect())
     }
 
@@ -519,7 +525,7 @@ mod tests {
         let d = Description::default_vehicle();
         let beam = Beam::new(&d, 4).unwrap();
         let (l, m) = (d.body.l, d.mass.mass / d.body.l);
-        let omega = beam.frequencies(d.structure.reference_temperature).unwrap();
+        let omega = beam.frequencies(beam.reference_temperature).unwrap();
         for (i, mode) in beam.modes.iter().enumerate() {
             let exact = Mode::new(i + 1, l, m);
             let scale = exact.value(0.0).abs();
@@ -564,7 +570,7 @@ mod tests {
         );
         let beam = Beam::new(&d, 3).unwrap();
         let dist = Distribution::of(&d);
-        let omega = beam.frequencies(d.structure.reference_temperature).unwrap();
+        let omega = beam.frequencies(beam.reference_temperature).unwrap();
         let fe =
             finite_element_frequencies(&dist, beam.stiffness_ratio * beam.mass_per_length, 300);
         for i in 0..3 {
@@ -667,15 +673,15 @@ mod tests {
     fn stiffness_falls_with_temperature() {
         let d = Description::default_vehicle();
         let beam = Beam::new(&d, 3).unwrap();
-        let cold = beam.frequencies(37.0).unwrap();
+        let cold = beam.frequencies(37.0 + ZERO_CELSIUS).unwrap();
         assert!((cold[0] - d.structure.first_mode_frequency).abs() < 1e-9);
         // The Ritz frequencies of the uniform beam (1e-9, see validate_ritz_…).
         assert!((cold[1] / cold[0] - (frequency_root(2) / frequency_root(1)).powi(2)).abs() < 1e-9);
-        let hot = beam.frequencies(500.0).unwrap();
+        let hot = beam.frequencies(500.0 + ZERO_CELSIUS).unwrap();
         assert!(hot.iter().zip(&cold).all(|(h, c)| h < c));
         // E(500)/E(37) = 0.730 (literature §6.3: 4.44e10/6.08e10).
         assert!((hot[0] / cold[0] - (0.7300_f64).sqrt()).abs() < 1e-3);
-        assert!(beam.frequencies(2000.0).is_err());
+        assert!(beam.frequencies(2000.0 + ZERO_CELSIUS).is_err());
     }
 
     #[test]

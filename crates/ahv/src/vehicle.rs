@@ -90,7 +90,7 @@ impl Vehicle {
     pub fn new(d: &Description, options: Options) -> Result<Vehicle> {
         let g = Geometry::new(d)?;
         let beam = Beam::new(d, options.modes)?;
-        let omega = beam.frequencies(options.structure_temperature - 273.15)?;
+        let omega = beam.frequencies(options.structure_temperature)?;
         let x = g.mesh.panels.axial_station();
         let mass = MassProperties::of(d);
         let x_cg = mass.x_cg;

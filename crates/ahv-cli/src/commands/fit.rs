@@ -155,7 +155,7 @@ pub fn load_model(
             PaperChoice::B => PaperNormalisation::OverMaximum,
             PaperChoice::Minmax => PaperNormalisation::MinMax,
         };
-        let omega = Beam::new(d, 1)?.frequencies(310.15 - 273.15)?[0];
+        let omega = Beam::new(d, 1)?.frequencies(310.15)?[0];
         return Ok(FittedModel::paper_calibrated(
             n,
             FitVehicle::from_description(d, omega),

@@ -218,7 +218,7 @@ impl FitRequest {
                 ),
             });
         }
-        let omega = Beam::new(d, 1)?.frequencies(self.structure_temperature - 273.15)?[0];
+        let omega = Beam::new(d, 1)?.frequencies(self.structure_temperature)?[0];
         let (model, fits) = fit_model(
             &data.inputs,
             &data.outputs,

@@ -61,12 +61,11 @@ impl ModesRequest {
     /// An invalid vehicle, mode count or temperature.
     pub fn run(&self, d: &Description) -> Result<Modes> {
         let beam = Beam::new(d, self.modes)?;
-        let celsius = self.temperature - 273.15;
-        let omega = beam.frequencies(celsius)?;
+        let omega = beam.frequencies(self.temperature)?;
         let scale = (beam.mass_per_length * beam.length).sqrt();
         Ok(Modes {
             temperature: self.temperature,
-            youngs_modulus: youngs_modulus(celsius)?,
+            youngs_modulus: youngs_modulus(self.temperature - crate::structure::ZERO_CELSIUS)?,
             length_m: beam.length,
             mass_per_length_kg_m: beam.mass_per_length,
             damping: beam.damping,
