@@ -305,8 +305,97 @@ pub struct Row {
     pub status: RowStatus,
 }
 
-/// The airframe part of a row, shared by every δT.
-struct Airframe {
+/// A model the database can tabulate: the coefficients of a [`Row`] at a [`Point`], the
+/// part that does not depend on δT (the airframe: the expensive part of the coupled
+/// vehicle) computed once per group of rows and shared by every δT of the group.
+/// Implemented by [`Evaluator`] (the coupled vehicle) and by the fitted model, so that
+/// [`grid`] and [`points`] know no concrete vehicle.
+pub trait Coefficients: Sync {
+    /// The δT-independent part.
+    type Shared: Send;
+
+    /// The δT-independent part at `p` (its `fer` is ignored).
+    ///
+    /// # Errors
+    /// The model's validity errors at `p`.
+    fn shared(&self, p: &Point) -> Result<Self::Shared>;
+
+    /// The row at `p` from its shared part.
+    ///
+    /// # Errors
+    /// The model's validity errors at `p`, other than the engine failures a row records.
+    fn row(&self, p: &Point, shared: &Self::Shared) -> Result<Row>;
+}
+
+/// Every point of `grid` in [`Grid::point`] order, in parallel; `progress` is called once
+/// per shared evaluation (`grid.len() / grid.fer.len()` calls).
+///
+/// # Errors
+/// An invalid grid; the model's first error.
+pub fn grid<M: Coefficients>(
+    model: &M,
+    grid: &Grid,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Row>> {
+    grid.validate()?;
+    let nf = grid.fer.len();
+    let ne = grid.eta.len() * grid.eta_dot.len();
+    // Groups: every point with the fer index set to 0.
+    let groups: Vec<Point> = (0..grid.len() / nf)
+        .map(|g| {
+            let (outer, inner) = (g / ne, g % ne);
+            grid.point(outer * nf * ne + inner)
+        })
+        .collect();
+    let blocks: Vec<Vec<(usize, Row)>> = groups
+        .par_iter()
+        .enumerate()
+        .map(|(g, p)| {
+            let a = model.shared(p)?;
+            progress();
+            let (outer, inner) = (g / ne, g % ne);
+            grid.fer
+                .iter()
+                .enumerate()
+                .map(|(k, &fer)| {
+                    let i = (outer * nf + k) * ne + inner;
+                    Ok((i, model.row(&Point { fer, ..*p }, &a)?))
+                })
+                .collect()
+        })
+        .collect::<Result<_>>()?;
+    let mut rows: Vec<Option<Row>> = vec![None; grid.len()];
+    for (i, r) in blocks.into_iter().flatten() {
+        rows[i] = Some(r);
+    }
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// Rows at scattered points, in their order, in parallel; `progress` once per point.
+///
+/// # Errors
+/// A non-finite point; the model's first error.
+pub fn points<M: Coefficients>(
+    model: &M,
+    points: &[Point],
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Row>> {
+    points
+        .par_iter()
+        .map(|p| {
+            for (name, v) in QUANTITIES.iter().zip(p.to_array()) {
+                check(name, v, Limit::Finite)?;
+            }
+            let a = model.shared(p)?;
+            progress();
+            model.row(p, &a)
+        })
+        .collect()
+}
+
+/// The airframe part of a row of the coupled vehicle, shared by every δT.
+#[derive(Debug, Clone, Copy)]
+pub struct Airframe {
     cl: f64,
     cd: f64,
     cm: f64,
@@ -357,7 +446,27 @@ impl<'a> Evaluator<'a> {
         x
     }
 
-    fn airframe(&self, p: &Point) -> Result<Airframe> {
+    /// [`grid`] of this evaluator.
+    ///
+    /// # Errors
+    /// As [`grid`].
+    pub fn grid(&self, g: &Grid, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>> {
+        grid(self, g, progress)
+    }
+
+    /// [`points`] of this evaluator.
+    ///
+    /// # Errors
+    /// As [`points`].
+    pub fn points(&self, p: &[Point], progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>> {
+        points(self, p, progress)
+    }
+}
+
+impl Coefficients for Evaluator<'_> {
+    type Shared = Airframe;
+
+    fn shared(&self, p: &Point) -> Result<Airframe> {
         let a = self
             .vehicle
             .airframe_coefficients(&self.state(p), p.elevator)?;
@@ -411,65 +520,6 @@ impl<'a> Evaluator<'a> {
             viscous_share: a.viscous_share,
             status,
         })
-    }
-
-    /// Every point of `grid` in [`Grid::point`] order, in parallel; `progress` is called
-    /// once per airframe evaluation (`grid.len() / grid.fer.len()` calls).
-    ///
-    /// # Errors
-    /// An invalid grid; the first airframe or engine error other than the engine failures
-    /// a row records.
-    pub fn grid(&self, grid: &Grid, progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>> {
-        grid.validate()?;
-        let nf = grid.fer.len();
-        let ne = grid.eta.len() * grid.eta_dot.len();
-        // Airframe groups: every point with the fer index set to 0.
-        let groups: Vec<Point> = (0..grid.len() / nf)
-            .map(|g| {
-                let (outer, inner) = (g / ne, g % ne);
-                grid.point(outer * nf * ne + inner)
-            })
-            .collect();
-        let blocks: Vec<Vec<(usize, Row)>> = groups
-            .par_iter()
-            .enumerate()
-            .map(|(g, p)| {
-                let a = self.airframe(p)?;
-                progress();
-                let (outer, inner) = (g / ne, g % ne);
-                grid.fer
-                    .iter()
-                    .enumerate()
-                    .map(|(k, &fer)| {
-                        let i = (outer * nf + k) * ne + inner;
-                        Ok((i, self.row(&Point { fer, ..*p }, &a)?))
-                    })
-                    .collect()
-            })
-            .collect::<Result<_>>()?;
-        let mut rows: Vec<Option<Row>> = vec![None; grid.len()];
-        for (i, r) in blocks.into_iter().flatten() {
-            rows[i] = Some(r);
-        }
-        Ok(rows.into_iter().flatten().collect())
-    }
-
-    /// Rows at scattered points, in their order, in parallel; `progress` once per point.
-    ///
-    /// # Errors
-    /// As [`Evaluator::grid`].
-    pub fn points(&self, points: &[Point], progress: &(dyn Fn() + Sync)) -> Result<Vec<Row>> {
-        points
-            .par_iter()
-            .map(|p| {
-                for (name, v) in QUANTITIES.iter().zip(p.to_array()) {
-                    check(name, v, Limit::Finite)?;
-                }
-                let a = self.airframe(p)?;
-                progress();
-                self.row(p, &a)
-            })
-            .collect()
     }
 }
 

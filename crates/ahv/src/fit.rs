@@ -1043,7 +1043,7 @@ mod tests {
 #[cfg(test)]
 mod model_tests {
     use super::*;
-    use crate::database::{Evaluator, Grid};
+    use crate::database::{Evaluator, Grid, Row};
     use crate::trim::trim;
     use crate::vehicle::{Options, Vehicle};
 
@@ -1085,6 +1085,25 @@ mod model_tests {
         )
         .unwrap();
         assert!(fits.iter().all(|f| f.re_fit_percent < 2.0), "{fits:?}");
+        // Tabulated through the database's `Coefficients` trait, on the same grid, the
+        // fitted model's error against the vehicle's rows is the fit's own (C_L, C_T).
+        let tab = crate::database::grid(&m, &grid, &|| {}).unwrap();
+        for (k, pick) in [
+            (0, (|r: &Row| Some(r.cl)) as fn(&Row) -> Option<f64>),
+            (3, |r| r.ct),
+        ] {
+            let (actual, fitted): (Vec<f64>, Vec<f64>) = rows
+                .iter()
+                .zip(&tab)
+                .filter_map(|(r, t)| Some((r.outputs()[k]?, pick(t)?)))
+                .unzip();
+            let re = relative_error(&actual, &fitted);
+            assert!(
+                (re - fits[k].re_fit_percent).abs() < 1e-9,
+                "{k}: {re} vs {:?}",
+                fits[k]
+            );
+        }
         let fitted = trim(&m, 8.0, 25_000.0).unwrap();
         assert!(fitted.residual <= 1e-9);
         let rel = |a: f64, b: f64| (a / b - 1.0).abs();
@@ -1104,5 +1123,30 @@ mod model_tests {
             m.derivatives(&fitted.state, &[fitted.elevator, fitted.fer])
                 .is_ok()
         );
+    }
+}
+
+/// A fitted model tabulates like the vehicle it was fitted to: its polynomials at each
+/// point (no skin-friction split, every engine status `ok`), so that a database of the fit
+/// can be compared row by row with the database it came from.
+impl crate::database::Coefficients for FittedModel {
+    type Shared = ();
+
+    fn shared(&self, _p: &crate::database::Point) -> Result<()> {
+        Ok(())
+    }
+
+    fn row(&self, p: &crate::database::Point, _: &()) -> Result<crate::database::Row> {
+        let [cl, cd, cm, ct, cn] = self.coefficients(&p.to_array())?;
+        Ok(crate::database::Row {
+            point: *p,
+            cl,
+            cd,
+            cm,
+            ct: Some(ct),
+            cn,
+            viscous_share: 0.0,
+            status: crate::database::RowStatus::Ok,
+        })
     }
 }
