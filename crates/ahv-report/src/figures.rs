@@ -82,7 +82,7 @@ pub fn pole_zero(pz: &PoleZero) -> String {
     for (k, p) in pz.points.iter().enumerate() {
         let key = match pz.swept {
             Swept::Altitude => format!("{} km", p.altitude / 1000.0),
-            Swept::Mach => format!("Mach {}", p.mach),
+            _ => format!("Mach {}", p.mach),
         };
         let near = |re: f64| re.abs() < 50.0;
         series.push(Series {

@@ -234,6 +234,7 @@ impl Grid {
 /// How a row's engine evaluation went.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum RowStatus {
     /// Inside the engine's operating limits, shock on or ahead of the lip.
     Ok,

@@ -214,6 +214,7 @@ pub struct Engine {
 /// 1 at the base.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum AfterbodyPressure {
     /// `p = p₉ / [1 + s (p₉/p∞ − 1)]` (Chavez & Schmidt 1994, as used by Bolender & Doman
     /// 2007): falls fastest at the exit, as a plume expanding from it does.
@@ -226,6 +227,7 @@ pub enum AfterbodyPressure {
 /// A panel pressure method (the aerodynamics issue implements them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum PressureMethod {
     /// Modified Dahlem–Buck with the S/HABP Mach correction (paper eq. 1–6).
     DahlemBuck,

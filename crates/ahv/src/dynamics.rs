@@ -7,6 +7,7 @@ use crate::model::Model;
 
 /// Integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Method {
     /// Classical RK4 with this step (s); output every `k` steps.
     Rk4 {

@@ -841,6 +841,7 @@ impl FittedModel {
 /// Candidate input normalisations of the paper's polynomials (literature §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum PaperNormalisation {
     /// (A) Ma/12, every other input min–max to [0, 1] over Table 3.
     MachOver12,

@@ -175,6 +175,7 @@ pub struct Forces<T> {
 /// Gravity model.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Gravity {
     /// Constant g₀ over a flat earth (the paper's eq. 37).
     FlatEarth,

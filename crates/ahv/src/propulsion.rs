@@ -58,6 +58,7 @@ const SPILL_BLEND: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// How the evaluation went (the failures are typed errors instead).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum EngineStatus {
     /// The forebody shock falls on or ahead of the cowl lip.
     Ok,

@@ -40,6 +40,7 @@ pub use crate::description::ViscosityLaw;
 /// Where the boundary layer turns turbulent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Transition {
     /// `log₁₀ Re_tr = 5.37 + 0.2326 M∞ − 0.004015 M∞²` (PanATS; literature §2).
     Correlation,
@@ -383,6 +384,7 @@ mod tests {
 
 /// The wall model of one component.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Wall {
     /// Fixed temperature (K).
     Fixed(f64),

@@ -37,6 +37,7 @@ pub struct Gas {
 
 /// Which of the two roots of a relation that has a subsonic and a supersonic one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Regime {
     /// The root with M ≤ 1.
     Subsonic,

@@ -263,6 +263,7 @@ impl LinearRequest {
 /// What a pole-zero sweep varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Swept {
     /// Altitude (Fig. 15).
     Altitude,
