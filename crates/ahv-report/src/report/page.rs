@@ -12,7 +12,7 @@ use super::{Results, Stage};
 const STYLE: &str = "svg{max-width:100%;height:auto}body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}\
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;margin-top:2em}\
 .wide{overflow-x:auto}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}\
-th{background:#f3f3f3}caption{font-weight:bold;text-align:left;padding:4px 0}\
+th{background:#f3f3f3}td:last-child{text-align:left}caption{font-weight:bold;text-align:left;padding:4px 0}\
 figure{margin:1.5em 0}figcaption{font-size:0.9em;color:#444}code{font-size:0.85em;background:#f6f6f6}\
 .missing{color:#b00}.fail{color:#b00;font-weight:bold}";
 
@@ -179,25 +179,71 @@ impl Page<'_> {
     }
 }
 
-/// Table 1: the vehicle file's parameters, section by section.
+/// The comment after `key = value` in each `[section]` of a vehicle file: what the
+/// parameter means, its unit where it is not the file's default, its source.
+fn comments(text: &str) -> Vec<((String, String), String)> {
+    let mut section = String::new();
+    let mut out = vec![];
+    for line in text.lines() {
+        let line = line.trim();
+        if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            section = name.trim().to_string();
+        } else if let (Some((key, _)), Some((_, comment))) =
+            (line.split_once('='), line.split_once('#'))
+        {
+            if !line.starts_with('#') {
+                out.push((
+                    (section.clone(), key.trim().to_string()),
+                    comment.trim().to_string(),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Table 1: the vehicle file's parameters, section by section, with what each means (the
+/// file's comments, else the embedded default's).
 fn inputs_table(toml_text: &str) -> String {
     let Ok(t) = toml_text.parse::<toml::Table>() else {
         return "<p class=\"missing\">the vehicle file did not parse</p>".into();
+    };
+    let (own, default) = (
+        comments(toml_text),
+        comments(ahv::description::DEFAULT_TOML),
+    );
+    let meaning = |section: &str, key: &str| {
+        let find = |c: &[((String, String), String)]| {
+            c.iter()
+                .find(|((s, k), _)| s == section && k == key)
+                .map(|(_, m)| m.clone())
+        };
+        find(&own).or_else(|| find(&default)).unwrap_or_default()
     };
     let mut rows = vec![];
     for (section, v) in &t {
         if let Some(inner) = v.as_table() {
             for (k, x) in inner {
-                rows.push(vec![esc(section), esc(k), esc(&x.to_string())]);
+                rows.push(vec![
+                    esc(section),
+                    esc(k),
+                    esc(&x.to_string()),
+                    esc(&meaning(section, k)),
+                ]);
             }
         } else {
-            rows.push(vec![String::new(), esc(section), esc(&v.to_string())]);
+            rows.push(vec![
+                String::new(),
+                esc(section),
+                esc(&v.to_string()),
+                String::new(),
+            ]);
         }
     }
     table(
         "table1",
-        "Table 1: vehicle parameters (the vehicle file; lengths m, angles deg, SI)",
-        &["section", "parameter", "value"],
+        "Table 1: vehicle parameters — metres, kilograms, seconds, kelvin and degrees unless the meaning says otherwise; X_* are fractions of the body length L",
+        &["section", "parameter", "value", "meaning"],
         &rows,
     )
 }
@@ -817,5 +863,16 @@ mod tests {
             "C_L = 1.0e-2 + 2.0e-3·α − 3.0e-4·Ma … (2 more terms: data/fit.json)"
         );
         assert_eq!(leading_terms(f, 9), f);
+    }
+
+    #[test]
+    fn table_1_says_what_each_parameter_means() {
+        let c = comments("[body]\nL = 30.48   # body length (Table 1)\n# a note\nW = 9.1\n");
+        assert_eq!(
+            c,
+            [(("body".into(), "L".into()), "body length (Table 1)".into())]
+        );
+        let t = inputs_table(ahv::description::DEFAULT_TOML);
+        assert!(t.contains("<td>L_WR</td><td>8.9369</td><td>root chord (Table 1)</td>"));
     }
 }
