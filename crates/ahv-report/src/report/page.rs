@@ -188,15 +188,15 @@ fn comments(text: &str) -> Vec<((String, String), String)> {
         let line = line.trim();
         if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
             section = name.trim().to_string();
-        } else if let (Some((key, _)), Some((_, comment))) =
-            (line.split_once('='), line.split_once('#'))
-        {
-            if !line.starts_with('#') {
-                out.push((
-                    (section.clone(), key.trim().to_string()),
-                    comment.trim().to_string(),
-                ));
-            }
+        } else if let (false, Some((key, _)), Some((_, comment))) = (
+            line.starts_with('#'),
+            line.split_once('='),
+            line.split_once('#'),
+        ) {
+            out.push((
+                (section.clone(), key.trim().to_string()),
+                comment.trim().to_string(),
+            ));
         }
     }
     out
