@@ -29,6 +29,7 @@ pub mod fit;
 pub mod gas;
 pub mod geometry;
 pub mod io;
+pub mod linalg;
 pub mod linear;
 pub mod mass;
 pub mod model;

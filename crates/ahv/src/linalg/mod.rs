@@ -1,0 +1,68 @@
+//! Dense linear algebra behind one thin interface, so the backend stays replaceable and each
+//! routine is tested on its own.
+//!
+//! Inputs and outputs are `nalgebra` matrices (the rest of the crate speaks `nalgebra`); the
+//! work is done by [faer](https://docs.rs/faer/0.24) 0.24, converted inside:
+//!
+//! - [`eig`]: eigenvalues with right and left eigenvectors of a real non-symmetric matrix
+//!   (Hessenberg reduction and Francis QR to the real Schur form, then triangular
+//!   back-substitution: `faer::linalg::evd::evd_real`; Golub & Van Loan, *Matrix
+//!   Computations*, 4th ed., §7.5), after a Parlett–Reinsch balancing.
+//! - [`participation`]: participation factors from those eigenvectors (Pérez-Arriaga,
+//!   Verghese & Schweppe, IEEE Trans. PAS-101, 1982).
+//! - [`transmission_zeros`]: finite generalized eigenvalues of the Rosenbrock system pencil
+//!   by the QZ algorithm (`faer::linalg::gevd::gevd_real`; Golub & Van Loan §7.7; Emami-Naeini
+//!   & Van Dooren, Automatica 18, 1982).
+//! - [`least_squares`]: `min ‖Ax − b‖₂` by Householder QR with column pivoting, or by the
+//!   truncated SVD when `A` is rank-deficient (Golub & Van Loan §5.4–5.5).
+//!
+//! Every routine checks its inputs are finite and returns a typed [`Error`] rather than
+//! panicking on them.
+
+use faer::Mat;
+use nalgebra::DMatrix;
+
+use crate::error::{Error, Limit, Result};
+
+mod balance;
+mod eig;
+mod participation;
+
+pub use eig::{Eigen, eig};
+pub use participation::participation;
+
+/// Copies a `nalgebra` matrix into a faer one.
+fn to_faer(a: &DMatrix<f64>) -> Mat<f64> {
+    Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+/// The first non-finite entry of `values`, as an [`Error::OutOfRange`] naming `quantity`.
+fn check_finite<'a>(
+    quantity: &'static str,
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Result<()> {
+    match values.into_iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(Error::OutOfRange {
+            quantity,
+            value,
+            limit: Limit::Finite,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// `Err(OutOfRange)` unless `got == want` (a dimension named by `quantity`).
+fn check_dim(quantity: &'static str, got: usize, want: usize) -> Result<()> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            quantity,
+            value: got as f64,
+            limit: Limit::Within(want as f64, want as f64),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;
