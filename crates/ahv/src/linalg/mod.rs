@@ -27,13 +27,20 @@ use crate::error::{Error, Limit, Result};
 mod balance;
 mod eig;
 mod participation;
+mod zeros;
 
 pub use eig::{Eigen, eig};
 pub use participation::participation;
+pub use zeros::transmission_zeros;
 
 /// Copies a `nalgebra` matrix into a faer one.
 fn to_faer(a: &DMatrix<f64>) -> Mat<f64> {
     Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+/// Copies a faer matrix into a `nalgebra` one.
+fn from_faer(a: faer::MatRef<'_, f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
 }
 
 /// The first non-finite entry of `values`, as an [`Error::OutOfRange`] naming `quantity`.
