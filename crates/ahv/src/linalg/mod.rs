@@ -26,10 +26,12 @@ use crate::error::{Error, Limit, Result};
 
 mod balance;
 mod eig;
+mod lstsq;
 mod participation;
 mod zeros;
 
 pub use eig::{Eigen, eig};
+pub use lstsq::least_squares;
 pub use participation::participation;
 pub use zeros::transmission_zeros;
 

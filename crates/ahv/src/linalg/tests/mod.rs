@@ -6,6 +6,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 mod eig;
+mod lstsq;
 mod zeros;
 
 /// Entries uniform in [−1, 1).
