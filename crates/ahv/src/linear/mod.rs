@@ -270,26 +270,6 @@ fn classify(p: &[f64], oscillatory: bool) -> ModeKind {
         .map_or(slow, |g| g.0)
 }
 
-/// Solves `(M − λI) v = 0` for a unit eigenvector by inverse iteration (λ nudged off the
-/// spectrum so the shifted matrix is invertible).
-fn eigenvector(m: &DMatrix<Complex<f64>>, lambda: Complex<f64>) -> Option<DVector<Complex<f64>>> {
-    let n = m.nrows();
-    let scale = m.iter().map(|v| v.norm()).fold(0.0, f64::max).max(1.0);
-    let shift = lambda + Complex::new(scale * 1e-10, scale * 1e-10);
-    let shifted = m - DMatrix::<Complex<f64>>::identity(n, n) * shift;
-    let lu = shifted.lu();
-    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
-    for _ in 0..4 {
-        v = lu.solve(&v)?;
-        let norm = v.norm();
-        if !norm.is_finite() || norm == 0.0 {
-            return None;
-        }
-        v /= Complex::new(norm, 0.0);
-    }
-    Some(v)
-}
-
 /// Balances `a` by a diagonal similarity `D⁻¹AD` (powers of two, Parlett–Reinsch) so that
 /// eigenvectors of states with very different units (m, rad, m/s) are computed accurately.
 fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
@@ -335,44 +315,37 @@ fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
 /// Poles of `a` with damping, frequency, participation factors and names, sorted by
 /// decreasing frequency.
 ///
+/// The eigenvalues, right and left eigenvectors come from [`crate::linalg::eig`] (balanced,
+/// faer's real Schur form) and the factors from [`crate::linalg::participation`].
+///
 /// # Errors
-/// [`Error::NonFinite`] where an eigenvector cannot be found (a defective matrix).
+/// As [`crate::linalg::eig`]: [`Error::OutOfRange`] for a non-square or non-finite `a`,
+/// [`Error::NonFinite`] where an eigenvector cannot be found (an exactly defective matrix).
 pub fn modes(a: &DMatrix<f64>) -> Result<Vec<Mode>> {
-    let n = a.nrows();
-    let (bal, _) = balance(a);
-    let eig = bal.clone().complex_eigenvalues();
-    let mc = bal.map(|v| Complex::new(v, 0.0));
-    let mt = mc.transpose();
-    let mut out = Vec::with_capacity(n);
-    for &lambda in eig.iter() {
-        let fail = || Error::NonFinite {
-            quantity: "eigenvector",
-        };
-        let v = eigenvector(&mc, lambda).ok_or_else(fail)?;
-        let w = eigenvector(&mt, lambda).ok_or_else(fail)?;
-        // In balanced coordinates ṽ = D⁻¹v and w̃ = Dw: the products ṽ_k w̃_k are v_k w_k.
-        let raw: Vec<f64> = (0..n).map(|k| (v[k] * w[k]).norm()).collect();
-        let total: f64 = raw.iter().sum();
-        if !(total > 0.0 && total.is_finite()) {
-            return Err(fail());
-        }
-        let participation: Vec<f64> = raw.iter().map(|p| p / total).collect();
-        let frequency = lambda.norm();
-        out.push(Mode {
-            eigenvalue: lambda,
-            frequency,
-            damping: if frequency > 0.0 {
-                -lambda.re / frequency
-            } else {
-                1.0
-            },
-            kind: classify(
-                &participation,
-                lambda.im.abs() > 1e-12 * frequency.max(1e-300),
-            ),
-            participation,
-        });
-    }
+    let eigen = crate::linalg::eig(a)?;
+    let participation = crate::linalg::participation(&eigen);
+    let mut out: Vec<Mode> = eigen
+        .values
+        .iter()
+        .zip(participation)
+        .map(|(&lambda, participation)| {
+            let frequency = lambda.norm();
+            Mode {
+                eigenvalue: lambda,
+                frequency,
+                damping: if frequency > 0.0 {
+                    -lambda.re / frequency
+                } else {
+                    1.0
+                },
+                kind: classify(
+                    &participation,
+                    lambda.im.abs() > 1e-12 * frequency.max(1e-300),
+                ),
+                participation,
+            }
+        })
+        .collect();
     out.sort_by(|x, y| {
         y.frequency
             .total_cmp(&x.frequency)

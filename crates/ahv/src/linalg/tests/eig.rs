@@ -154,10 +154,41 @@ fn participation_rows_sum_to_one_and_a_decoupled_system_is_the_identity() {
     }
 }
 
+/// The participation factors as `crate::linear::modes` computed them before it used this
+/// module: eigenvalues of the balanced matrix by nalgebra, right and left vectors by inverse
+/// iteration on `Ã` and `Ãᵀ` (the products `ṽ_k w̃_k` are balancing-invariant).
+fn inverse_iteration_participation(a: &DMatrix<f64>) -> Vec<(Complex<f64>, Vec<f64>)> {
+    let n = a.nrows();
+    let (bal, _) = super::super::balance::balance(a);
+    let vector = |m: &DMatrix<Complex<f64>>, lambda: Complex<f64>| {
+        let scale = m.iter().map(|v| v.norm()).fold(0.0, f64::max).max(1.0);
+        let shift = lambda + Complex::new(scale * 1e-10, scale * 1e-10);
+        let lu = (m - DMatrix::<Complex<f64>>::identity(n, n) * shift).lu();
+        let mut v = nalgebra::DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
+        for _ in 0..4 {
+            v = lu.solve(&v).unwrap();
+            let norm = v.norm();
+            v /= Complex::new(norm, 0.0);
+        }
+        v
+    };
+    let mc = complex(&bal);
+    let mt = mc.transpose();
+    bal.complex_eigenvalues()
+        .iter()
+        .map(|&lambda| {
+            let (v, w) = (vector(&mc, lambda), vector(&mt, lambda));
+            let raw: Vec<f64> = (0..n).map(|k| (v[k] * w[k]).norm()).collect();
+            let total: f64 = raw.iter().sum();
+            (lambda, raw.iter().map(|p| p / total).collect())
+        })
+        .collect()
+}
+
 #[test]
-fn participation_matches_linear_modes() {
-    // The same factors as `crate::linear::modes` (inverse iteration on the balanced
-    // matrix), mode by mode, matched by eigenvalue.
+fn participation_matches_inverse_iteration() {
+    // The same factors as the inverse iteration `crate::linear::modes` used before, mode by
+    // mode, matched by eigenvalue.
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut worst = 0.0f64;
     for n in 1..=12 {
@@ -165,21 +196,21 @@ fn participation_matches_linear_modes() {
             let a = random_matrix(&mut rng, n, n);
             let e = eig(&a).unwrap();
             let p = participation(&e);
-            for mode in crate::linear::modes(&a).unwrap() {
+            for (lambda, reference) in inverse_iteration_participation(&a) {
                 let i = (0..n)
                     .min_by(|&x, &y| {
-                        (e.values[x] - mode.eigenvalue)
+                        (e.values[x] - lambda)
                             .norm()
-                            .total_cmp(&(e.values[y] - mode.eigenvalue).norm())
+                            .total_cmp(&(e.values[y] - lambda).norm())
                     })
                     .unwrap();
-                assert!((e.values[i] - mode.eigenvalue).norm() < 1e-10);
-                for (x, y) in p[i].iter().zip(&mode.participation) {
+                assert!((e.values[i] - lambda).norm() < 1e-10);
+                for (x, y) in p[i].iter().zip(&reference) {
                     worst = worst.max((x - y).abs());
                 }
             }
         }
     }
     assert!(worst < 1e-8, "{worst}");
-    eprintln!("participation vs linear::modes, 36 random matrices n = 1..12: {worst:.3e}");
+    eprintln!("participation vs inverse iteration, 36 random matrices n = 1..12: {worst:.3e}");
 }
