@@ -12,12 +12,12 @@ use crate::error::{Error, Result};
 /// A singular value below `RANK ‖M‖_F` (`M` the balanced system matrix `[A B; C D]`) counts
 /// as zero in the rank decisions of the reduction (the threshold `crate::linear::siso_zeros`
 /// uses for its Markov parameters).
-pub const RANK: f64 = 1e-12;
+const RANK: f64 = 1e-12;
 
 /// A generalized eigenvalue `α/β` of the reduced pencil is infinite when
 /// `|β| ‖M‖_F ≤ INFINITE |α|`, i.e. `|λ| ≥ ‖M‖_F / INFINITE`. After the reduction the
 /// pencil has no infinite eigenvalue in exact arithmetic; this only guards round-off.
-pub const INFINITE: f64 = 1e-8;
+const INFINITE: f64 = 1e-8;
 
 /// A state-space system `(A, B, C, D)`.
 struct System {
@@ -130,11 +130,13 @@ fn reduce(mut s: System, tol: f64) -> Result<System> {
 /// systems", Automatica 18, 1982): the states are balanced (`D⁻¹AD`, `D⁻¹B`, `CD`, the exact
 /// power-of-two Parlett–Reinsch scaling, which leaves the zeros unchanged); the infinite
 /// zeros are removed by orthogonal row and column compressions of the system and of its dual
-/// (rank threshold [`RANK`]) until `D` is square and invertible; a last column compression
-/// `[C D] W = [0 D_f]` leaves the regular n_f × n_f pencil `[A B] W₁ − λ [I 0] W₁`, whose
-/// generalized eigenvalues `α/β` faer's `linalg::gevd::gevd_real` computes by the QZ
-/// algorithm (Moler & Stewart, SIAM J. Numer. Anal. 10, 1973; Golub & Van Loan, *Matrix
-/// Computations*, 4th ed., §7.7). Any eigenvalue still infinite by [`INFINITE`] is dropped.
+/// (a singular value ≤ 1e-12 ‖M‖_F counts as zero, `M` the balanced `[A B; C D]`) until `D`
+/// is square and invertible; a last column compression `[C D] W = [0 D_f]` leaves the
+/// regular n_f × n_f pencil `[A B] W₁ − λ [I 0] W₁`, whose generalized eigenvalues `α/β`
+/// faer's `linalg::gevd::gevd_real` computes by the QZ algorithm (Moler & Stewart, SIAM J.
+/// Numer. Anal. 10, 1973; Golub & Van Loan, *Matrix Computations*, 4th ed., §7.7). An
+/// eigenvalue with `|β| ‖M‖_F ≤ 1e-8 |α|`
+/// (`|λ| ≥ 1e8 ‖M‖_F`), still infinite up to round-off, is dropped.
 ///
 /// QZ on the unreduced pencil is not enough: for relative degree r its infinite eigenvalue
 /// is a Jordan block of size r + 1, which round-off splits into "zeros" of magnitude about
