@@ -246,28 +246,16 @@ pub fn simulate<M: Model>(
 /// The model's errors at `x`.
 pub fn flexible_poles<M: Model>(model: &M, x: &[f64], u: &[f64; 2]) -> Result<Vec<(f64, f64)>> {
     use crate::model::index::RIGID;
-    use num_dual::Dual64;
-    let n = model.modes();
-    let m = 2 * n;
-    let mut jac = nalgebra::DMatrix::<f64>::zeros(m, m);
-    for j in 0..m {
-        let xd: Vec<Dual64> = x
-            .iter()
-            .enumerate()
-            .map(|(k, &v)| {
-                if k == RIGID + j {
-                    Dual64::from(v).derivative()
-                } else {
-                    Dual64::from(v)
-                }
-            })
-            .collect();
-        let ud = [Dual64::from(u[0]), Dual64::from(u[1])];
-        let dx = model.derivatives(&xd, &ud)?;
-        for i in 0..m {
-            jac[(i, j)] = dx[RIGID + i].eps;
-        }
-    }
+    let m = 2 * model.modes();
+    let jac = crate::linalg::jacobian(
+        |z| {
+            let mut xd: Vec<num_dual::Dual64> = x.iter().map(|&v| v.into()).collect();
+            xd[RIGID..RIGID + m].copy_from_slice(z);
+            let dx = model.derivatives(&xd, &[u[0].into(), u[1].into()])?;
+            Ok(dx[RIGID..RIGID + m].to_vec())
+        },
+        &x[RIGID..RIGID + m],
+    )?;
     Ok(jac
         .complex_eigenvalues()
         .iter()

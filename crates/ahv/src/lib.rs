@@ -44,4 +44,23 @@ pub mod vehicle;
 pub mod winged_cone;
 
 pub use error::{Error, Limit, Result};
+
+/// What a study needs in one import: `use ahv::prelude::*;`.
+pub mod prelude {
+    pub use crate::description::Description;
+    pub use crate::error::{Error, Result};
+    pub use crate::model::{FlightOutputs, Model, TrimSettings};
+    pub use crate::study::aero::{AeroBody, AeroSweepRequest};
+    pub use crate::study::aeroelastic::{DivergenceRequest, ResponseRequest};
+    pub use crate::study::database::{DatabaseRequest, FitRequest, GridChoice};
+    pub use crate::study::engine::EngineRequest;
+    pub use crate::study::linear::{LinearRequest, PoleZeroRequest, Swept};
+    pub use crate::study::open_loop::OpenLoopRequest;
+    pub use crate::study::simulate::SimulationRequest;
+    pub use crate::study::structure::ModesRequest;
+    pub use crate::study::trim::{TrimMapRequest, TrimRequest};
+    pub use crate::study::{AnyModel, Physics, Progress};
+    pub use crate::trim::trim;
+    pub use crate::vehicle::{Options, Vehicle};
+}
 pub use scalar::Scalar;

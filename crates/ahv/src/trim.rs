@@ -232,26 +232,7 @@ fn solve<M: Model>(
         r.extend((0..n).map(|i| dx[index::RIGID + n + i]));
         Ok(r.into_iter().zip(&scales).map(|(ri, k)| ri * k).collect())
     };
-    let jacobian = |z: &[f64]| -> Result<DMatrix<f64>> {
-        let mut jac = DMatrix::<f64>::zeros(unknowns, unknowns);
-        for j in 0..unknowns {
-            let zd: Vec<Dual64> = z
-                .iter()
-                .enumerate()
-                .map(|(k, &zk)| {
-                    if k == j {
-                        Dual64::from(zk).derivative()
-                    } else {
-                        Dual64::from(zk)
-                    }
-                })
-                .collect();
-            for (i, ri) in residual(&zd)?.iter().enumerate() {
-                jac[(i, j)] = ri.eps;
-            }
-        }
-        Ok(jac)
-    };
+    let jacobian = |z: &[f64]| crate::linalg::jacobian(|zd| residual(zd), z);
     let amax = |r: &[f64]| r.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let mut r = residual64(&z)?;
     let mut norm = amax(&r);

@@ -71,7 +71,8 @@ fn vehicles() -> impl Strategy<Value = Description> {
         d.elevator.span *= k[23];
         d.reference.area = d.body.l * d.body.w;
         d.reference.chord = d.body.l;
-        d.validate().is_ok().then_some(d)
+        // Every check a vehicle file gets (`ahv vehicle check`): ranges, outline, names.
+        (d.validate().is_ok() && ahv::study::geometry::check(&d).is_ok()).then_some(d)
     })
 }
 

@@ -13,6 +13,8 @@
 //! - [`transmission_zeros`]: finite generalized eigenvalues of the Rosenbrock system pencil
 //!   by the QZ algorithm (`faer::linalg::gevd::gevd_real`; Golub & Van Loan §7.7; Emami-Naeini
 //!   & Van Dooren, Automatica 18, 1982).
+//! - [`jacobian`], [`model_jacobian`]: exact Jacobians by forward-mode dual numbers, one
+//!   pass per column (the library's one place that seeds them).
 //! - [`least_squares`]: `min ‖Ax − b‖₂` by Householder QR with column pivoting, or by the
 //!   truncated SVD when `A` is rank-deficient (Golub & Van Loan §5.4–5.5).
 //!
@@ -26,11 +28,13 @@ use crate::error::{Error, Limit, Result};
 
 mod balance;
 mod eig;
+mod jacobian;
 mod lstsq;
 mod participation;
 mod zeros;
 
 pub use eig::{Eigen, eig};
+pub use jacobian::{jacobian, model_jacobian};
 pub use lstsq::least_squares;
 pub use participation::participation;
 pub use zeros::transmission_zeros;

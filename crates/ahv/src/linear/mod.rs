@@ -19,7 +19,6 @@
 //! [`siso_zeros`] computes the latter, which needs only a standard eigenvalue problem.
 
 use nalgebra::{Complex, DMatrix, DVector};
-use num_dual::Dual64;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
@@ -32,6 +31,7 @@ pub use channel::{TransferFunction, frequency_response, time_response, transfer_
 /// An output of the linear model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Output {
     /// Flight-path angle γ = θ − α (rad).
     FlightPath,
@@ -127,32 +127,7 @@ pub fn linearize<M: Model>(
     outputs: &[Output],
 ) -> Result<StateSpace> {
     let n = x.len();
-    let mut a = DMatrix::zeros(n, n);
-    let mut b = DMatrix::zeros(n, 2);
-    for j in 0..n + 2 {
-        let seed = |k: usize, v: f64| {
-            if k == j {
-                Dual64::from(v).derivative()
-            } else {
-                Dual64::from(v)
-            }
-        };
-        let xd: Vec<Dual64> = x.iter().enumerate().map(|(k, &v)| seed(k, v)).collect();
-        let ud = [seed(n, u[0]), seed(n + 1, u[1])];
-        let dx = model.derivatives(&xd, &ud)?;
-        for (i, d) in dx.iter().enumerate() {
-            if !d.eps.is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: "state-space derivative",
-                });
-            }
-            if j < n {
-                a[(i, j)] = d.eps;
-            } else {
-                b[(i, j - n)] = d.eps;
-            }
-        }
-    }
+    let (a, b) = crate::linalg::model_jacobian(model, x, u)?;
     Ok(StateSpace {
         c: DMatrix::from_fn(outputs.len(), n, |i, k| outputs[i].row(n)[k]),
         d: DMatrix::zeros(outputs.len(), 2),
@@ -219,6 +194,7 @@ pub struct Mode {
 /// The names of the longitudinal modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ModeKind {
     /// α and Q dominate.
     ShortPeriod,
