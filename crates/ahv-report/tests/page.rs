@@ -72,6 +72,10 @@ fn every_number_on_the_page_is_its_typed_result() {
         dp[2],
         ["V (m/s)".to_string(), num(o.design_point.speed_m_s, 2)]
     );
+    assert_eq!(
+        dp[3][1],
+        format!("{:.0}", o.design_point.dynamic_pressure_pa)
+    );
     assert_eq!(dp[4][1], num(l.trim.alpha.to_degrees(), 4));
     assert_eq!(dp[8][1], num(o.design_point.lift_to_drag, 3));
     let margins = cells(&dom, "margins");

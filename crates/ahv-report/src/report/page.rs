@@ -716,9 +716,9 @@ fn design_point_section(p: &mut Page<'_>) {
     let d = &o.design_point;
     let rows = vec![
         vec!["Mach".into(), num(t.mach, 2)],
-        vec!["altitude (m)".into(), num(t.altitude, 0)],
+        vec!["altitude (m)".into(), format!("{:.0}", t.altitude)],
         vec!["V (m/s)".into(), num(d.speed_m_s, 2)],
-        vec!["q (Pa)".into(), num(d.dynamic_pressure_pa, 0)],
+        vec!["q (Pa)".into(), format!("{:.0}", d.dynamic_pressure_pa)],
         vec!["α (deg)".into(), num(t.alpha.to_degrees(), 4)],
         vec!["δe (deg)".into(), num(t.elevator.to_degrees(), 4)],
         vec!["δT".into(), num(t.fer, 4)],
