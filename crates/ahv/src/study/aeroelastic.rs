@@ -298,8 +298,31 @@ impl DivergenceRequest {
         if self.altitude != d.altitude {
             w.extend(["--altitude".into(), self.altitude.to_string()]);
         }
-        if self.options.modes != d.options.modes {
-            w.extend(["--modes".into(), self.options.modes.to_string()]);
+        let deg = |x: f64| crate::study::degrees(x).to_string();
+        for (flag, value, default) in [
+            ("--alpha", deg(self.alpha), deg(d.alpha)),
+            ("--elevator", deg(self.elevator), deg(d.elevator)),
+            ("--fer", self.fer.to_string(), d.fer.to_string()),
+            (
+                "--modes",
+                self.options.modes.to_string(),
+                d.options.modes.to_string(),
+            ),
+            (
+                "--structure-temperature",
+                self.options.structure_temperature.to_string(),
+                d.options.structure_temperature.to_string(),
+            ),
+        ] {
+            if value != default {
+                w.extend([flag.into(), value]);
+            }
+        }
+        if !self.options.viscous {
+            w.extend(["--viscous".into(), "off".into()]);
+        }
+        if self.options.deflection_incidence {
+            w.push("--deflection-incidence".into());
         }
         command(w, vehicle)
     }

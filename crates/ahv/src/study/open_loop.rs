@@ -64,7 +64,7 @@ pub struct Margin {
     pub value: f64,
     /// The nearest limit.
     pub limit: f64,
-    /// `limit − value` (signed: positive inside).
+    /// Distance from the value to the limit, |limit − value|, in the quantity's unit.
     pub margin: f64,
     /// What the limit is.
     pub kind: &'static str,
@@ -221,16 +221,11 @@ fn linear_poles(a: &crate::linear::Analysis) -> Vec<(f64, f64, f64)> {
 }
 
 fn margin(quantity: &'static str, value: f64, limit: f64, kind: &'static str) -> Margin {
-    let margin = if limit >= value {
-        limit - value
-    } else {
-        value - limit
-    };
     Margin {
         quantity,
         value,
         limit,
-        margin,
+        margin: (limit - value).abs(),
         kind,
     }
 }

@@ -76,12 +76,6 @@ impl Physics {
         }
     }
 
-    /// The same physics with `modes` flexible modes.
-    pub fn with_modes(mut self, modes: usize) -> Physics {
-        self.options.modes = modes;
-        self
-    }
-
     /// The flags of an `ahv` command that choose this physics (only those that differ from
     /// the defaults).
     pub fn flags(&self) -> Vec<String> {
