@@ -917,6 +917,7 @@ fn the_report_holds_every_figure_and_table_of_the_paper() {
         "fig14",
         "fig15",
         "fig16",
+        "fig9",
     ];
     for id in figures {
         let node = dom
@@ -932,7 +933,8 @@ fn the_report_holds_every_figure_and_table_of_the_paper() {
         "table1",
         "mesh",
         "fig3-data",
-        "fig9",
+        "fig9-data",
+        "fig9-laws",
         "table3",
         "fit",
         "poles",

@@ -291,6 +291,37 @@ pub fn drag(rows: &[ahv::study::aero::AeroRow], altitude: f64) -> String {
     .to_svg()
 }
 
+/// Fig. 9: the vehicle's C_L and C_D against α with its engineering laws (lines) and with
+/// the exact methods on the same mesh (circles), the paper's engineering-vs-CFD figure.
+pub fn vehicle_laws(rows: &[ahv::study::validation::VehicleComparison]) -> String {
+    use ahv::study::validation::VehicleComparison as Row;
+    let series = |name: &str, colour: usize, marker: Option<Marker>, f: fn(&Row) -> f64| Series {
+        marker,
+        colour: Some(colour),
+        name: name.into(),
+        points: rows.iter().map(|r| (r.alpha.to_degrees(), f(r))).collect(),
+    };
+    let mach = rows
+        .first()
+        .map_or(String::new(), |r| format!(", Mach {}", r.mach));
+    LineChart {
+        title: format!("Fig. 9: the vehicle's laws against exact shock-expansion theory{mach}"),
+        x_label: "angle of attack α (deg)".into(),
+        y_label: "coefficient (inviscid, δe = 0)".into(),
+        series: vec![
+            series("C_L, engineering laws", 0, None, |r| r.cl),
+            series("C_L, exact methods", 0, Some(Marker::Circle), |r| {
+                r.cl_exact
+            }),
+            series("C_D, engineering laws", 1, None, |r| r.cd),
+            series("C_D, exact methods", 1, Some(Marker::Circle), |r| {
+                r.cd_exact
+            }),
+        ],
+    }
+    .to_svg()
+}
+
 /// Fig. 6: C_T against α, one line per δT.
 pub fn thrust(lines: &[ahv::study::engine::ThrustLine], mach: f64, altitude: f64) -> String {
     LineChart {

@@ -34,7 +34,8 @@ pub fn three_view(g: &Geometry, d: &Description) -> String {
         side_origin.1 - lo[2] * SCALE + 2.0 * MARGIN + hi[1] * SCALE,
     );
     let front_origin = (MARGIN * 4.0 + len * SCALE - lo[1] * SCALE, side_origin.1);
-    let width = front_origin.0 + hi[1] * SCALE + MARGIN;
+    // Room right of the front view for its height dimension.
+    let width = front_origin.0 - lo[1] * SCALE + 2.0 * MARGIN;
     let total_height = top_origin.1 - lo[1] * SCALE + MARGIN * 1.5;
 
     let side = view(&edges, |p| {
@@ -122,15 +123,36 @@ pub fn three_view(g: &Geometry, d: &Description) -> String {
             ),
         ))
         .add(dimension(
-            (
-                front_origin.0 - 0.5 * b.w_e * SCALE,
-                side_origin.1 - lo[2] * SCALE + 20.0,
-            ),
-            (
-                front_origin.0 + 0.5 * b.w_e * SCALE,
-                side_origin.1 - lo[2] * SCALE + 20.0,
-            ),
+            (front_origin.0 - 0.5 * b.w_e * SCALE, below_side),
+            (front_origin.0 + 0.5 * b.w_e * SCALE, below_side),
             &format!("W_E = {:.3} m", b.w_e),
+        ))
+        .add(dimension(
+            (front_origin.0 - hi[1] * SCALE, below_side + 32.0),
+            (front_origin.0 - lo[1] * SCALE, below_side + 32.0),
+            &format!("span {span:.3} m"),
+        ))
+        .add(dimension(
+            (
+                front_origin.0 - 0.5 * b.w * SCALE,
+                side_origin.1 - hi[2] * SCALE - 30.0,
+            ),
+            (
+                front_origin.0 + 0.5 * b.w * SCALE,
+                side_origin.1 - hi[2] * SCALE - 30.0,
+            ),
+            &format!("W = {:.3} m", b.w),
+        ))
+        .add(dimension(
+            (
+                front_origin.0 - lo[1] * SCALE + 15.0,
+                side_origin.1 - hi[2] * SCALE,
+            ),
+            (
+                front_origin.0 - lo[1] * SCALE + 15.0,
+                side_origin.1 - lo[2] * SCALE,
+            ),
+            &format!("{height:.3} m"),
         ))
         .add(title((side_origin.0, 20.0), "side"))
         .add(title(
@@ -202,8 +224,14 @@ fn dimension(a: (f64, f64), b: (f64, f64), text: &str) -> Group {
         .set("stroke", "#a33")
         .set("stroke-width", 0.8)
         .set("d", tick(a, b));
-    let mid = ((a.0 + b.0) / 2.0 + 4.0, (a.1 + b.1) / 2.0 - 4.0);
-    Group::new().add(line).add(ticks).add(label(mid, text))
+    // A horizontal dimension is labelled centred below its line, a vertical one to its
+    // right, so the text never sits on the line or on a neighbouring label.
+    let text = if (b.1 - a.1).abs() < (b.0 - a.0).abs() {
+        label(((a.0 + b.0) / 2.0, a.1.max(b.1) + 15.0), text).set("text-anchor", "middle")
+    } else {
+        label((a.0.max(b.0) + 6.0, (a.1 + b.1) / 2.0 + 4.0), text)
+    };
+    Group::new().add(line).add(ticks).add(text)
 }
 
 fn tick(a: (f64, f64), b: (f64, f64)) -> Data {
@@ -248,9 +276,63 @@ mod tests {
             "L = 30.480 m",
             "H = 3.204 m",
             "W_E = 6.096 m",
+            "W = 9.144 m",
+            "span 15.240 m",
         ] {
             assert!(s.contains(needle), "missing {needle}");
         }
         assert_eq!(s, three_view(&g, &d), "deterministic");
+    }
+
+    /// The box of every `<text>`: x, y, anchor and size from its attributes, width
+    /// 0.62 em per character (a sans-serif's mean advance), height one em above the
+    /// baseline.
+    fn text_boxes(svg: &str) -> Vec<(String, [f64; 4])> {
+        let attr = |tag: &str, name: &str| -> Option<String> {
+            let k = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+            Some(tag[k..k + tag[k..].find('"')?].to_string())
+        };
+        let mut out = vec![];
+        for part in svg.split("<text").skip(1) {
+            let (tag, rest) = part.split_once('>').unwrap();
+            let text = rest.split("</text>").next().unwrap().trim().to_string();
+            let num = |n: &str| attr(tag, n).and_then(|v| v.parse::<f64>().ok());
+            let (x, y) = (num("x").unwrap(), num("y").unwrap());
+            let size = num("font-size").unwrap_or(12.0);
+            let w = 0.62 * size * text.chars().count() as f64;
+            let x0 = match attr(tag, "text-anchor").as_deref() {
+                Some("middle") => x - w / 2.0,
+                Some("end") => x - w,
+                _ => x,
+            };
+            out.push((text, [x0, y - size, x0 + w, y]));
+        }
+        out
+    }
+
+    #[test]
+    fn no_two_labels_overlap_and_all_lie_on_the_page() {
+        let d = Description::default_vehicle();
+        let s = three_view(&Geometry::new(&d).unwrap(), &d);
+        let view_box: Vec<f64> = s
+            .split("viewBox=\"")
+            .nth(1)
+            .and_then(|v| v.split('"').next())
+            .unwrap()
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let boxes = text_boxes(&s);
+        assert!(boxes.len() >= 12, "{boxes:?}");
+        for (i, (a, p)) in boxes.iter().enumerate() {
+            assert!(
+                p[0] >= 0.0 && p[1] >= 0.0 && p[2] <= view_box[2] && p[3] <= view_box[3],
+                "{a} leaves the page: {p:?} in {view_box:?}"
+            );
+            for (b, q) in &boxes[i + 1..] {
+                let apart = p[2] <= q[0] || q[2] <= p[0] || p[3] <= q[1] || q[3] <= p[1];
+                assert!(apart, "{a} {p:?} overlaps {b} {q:?}");
+            }
+        }
     }
 }

@@ -125,8 +125,25 @@ fn every_number_on_the_page_is_its_typed_result() {
             ]
         );
     }
+    let v = res.vehicle_laws.as_ref().unwrap();
+    let rows = cells(&dom, "fig9-data");
+    assert_eq!(rows.len(), v.len());
+    for (row, c) in rows.iter().zip(v) {
+        assert_eq!(
+            row,
+            &[
+                num(c.alpha.to_degrees(), 1),
+                num(c.cl, 5),
+                num(c.cl_exact, 5),
+                num(c.cd, 5),
+                num(c.cd_exact, 5),
+                num(c.cm, 5),
+                num(c.cm_exact, 5)
+            ]
+        );
+    }
     let v = res.validation.as_ref().unwrap();
-    let rows = cells(&dom, "fig9");
+    let rows = cells(&dom, "fig9-laws");
     assert_eq!(rows.len(), v.len());
     for (row, c) in rows.iter().zip(v) {
         assert_eq!(

@@ -15,14 +15,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn database(c: &mut Criterion) {
     let d = Description::default_vehicle();
-    let v = Vehicle::new(
-        &d,
-        Options {
-            viscous: false,
-            ..Options::default()
-        },
-    )
-    .expect("default vehicle");
+    let v = Vehicle::new(&d, Options::default().with_viscous(false)).expect("default vehicle");
     let e = Evaluator::new(&v, 25_000.0).expect("25 km");
     let grid = Grid::table3();
     let mut group = c.benchmark_group("database");

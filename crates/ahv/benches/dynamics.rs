@@ -16,14 +16,8 @@ fn dynamics(c: &mut Criterion) {
     let mut group = c.benchmark_group("simulate 1 s");
     group.sample_size(10);
     for viscous in [false, true] {
-        let v = Vehicle::new(
-            &d,
-            Options {
-                viscous,
-                ..Options::default()
-            },
-        )
-        .expect("default vehicle");
+        let v =
+            Vehicle::new(&d, Options::default().with_viscous(viscous)).expect("default vehicle");
         group.bench_function(format!("RK4 0.01 s, 1 mode, viscous {viscous}"), |b| {
             b.iter(|| {
                 simulate(

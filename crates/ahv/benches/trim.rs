@@ -15,14 +15,7 @@ use rayon::prelude::*;
 
 fn trims(c: &mut Criterion) {
     let d = Description::default_vehicle();
-    let v = Vehicle::new(
-        &d,
-        Options {
-            viscous: false,
-            ..Options::default()
-        },
-    )
-    .expect("default vehicle");
+    let v = Vehicle::new(&d, Options::default().with_viscous(false)).expect("default vehicle");
     let viscous = Vehicle::new(&d, Options::default()).expect("default vehicle");
     let mut group = c.benchmark_group("trim");
     group.sample_size(10);

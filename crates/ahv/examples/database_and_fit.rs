@@ -13,10 +13,7 @@ use ahv::vehicle::Options;
 
 fn main() -> Result<(), ahv::Error> {
     let d = Description::default_vehicle();
-    let options = Options {
-        viscous: false,
-        ..Options::default()
-    };
+    let options = Options::default().with_viscous(false);
     let db = DatabaseRequest {
         grid: GridChoice::AroundTrim {
             mach: 8.0,

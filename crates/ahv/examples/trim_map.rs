@@ -13,10 +13,7 @@ fn main() -> Result<(), ahv::Error> {
     let map = TrimMapRequest {
         machs: vec![6.0, 7.0, 8.0, 9.0],
         altitudes: vec![24_000.0, 26_000.0, 28_000.0],
-        physics: Physics::full(Options {
-            viscous: false,
-            ..Options::default()
-        }),
+        physics: Physics::full(Options::default().with_viscous(false)),
     }
     .run(&d)?;
     println!("{} of {} cells trim", map.trimmed(), map.cells.len());

@@ -176,7 +176,9 @@ pub struct Structure {
     pub first_mode_frequency: f64,
     /// Modal damping ratio ζ.
     pub damping: f64,
-    /// Temperature at which the frequency is given (°C; eq. 30 is anchored at 37 °C).
+    /// Temperature at which the frequency is given (K; eq. 30 is anchored at 37 °C =
+    /// 310.15 K).
+    #[serde(rename = "reference_temperature_K")]
     pub reference_temperature: f64,
 }
 
@@ -266,6 +268,7 @@ pub struct AeroMethods {
 /// Wall-temperature model: radiative equilibrium or a fixed temperature (K).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[non_exhaustive]
 pub enum WallSpec {
     /// A fixed wall temperature (K).
     Temperature(f64),
@@ -276,6 +279,7 @@ pub enum WallSpec {
 /// Named wall models.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum WallModelName {
     /// Convective heat flux balanced by radiation, q = εσT_w⁴.
     Radiative,
@@ -284,6 +288,7 @@ pub enum WallModelName {
 /// Transition criterion: a name or a fixed transition Reynolds number.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[non_exhaustive]
 pub enum TransitionSpec {
     /// Transition at this edge Reynolds number.
     Reynolds(f64),
@@ -294,6 +299,7 @@ pub enum TransitionSpec {
 /// Named transition criteria.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum TransitionName {
     /// `log₁₀ Re_tr = 5.37 + 0.2326 M − 0.004015 M²`.
     Correlation,
@@ -339,6 +345,7 @@ pub struct MeshResolution {
 /// How μ* follows from μ_e (the `[thermal]` section's `viscosity`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ViscosityLaw {
     /// `μ*/μ_e = (T*/T_e)^w` with w = 0.75 (paper eq. 11).
     PowerLaw,
@@ -521,10 +528,10 @@ impl Description {
             "in [0, 1)",
         )?;
         require(
-            "structure.reference_temperature",
+            "structure.reference_temperature_K",
             self.structure.reference_temperature,
-            (-273.15..=1500.0).contains(&self.structure.reference_temperature),
-            "in [−273.15, 1500] °C",
+            (1.0..=1800.0).contains(&self.structure.reference_temperature),
+            "in [1, 1800] K",
         )?;
         let g = &self.engine;
         // internal_contraction ≥ A_lip/A_exit (a diverging nozzle) needs the outline: checked

@@ -161,6 +161,7 @@ pub fn relative_error(actual: &[f64], fitted: &[f64]) -> f64 {
 
 /// How a fit chooses its terms.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct FitSettings {
     /// Highest total degree of a monomial.
     pub max_degree: u8,
@@ -179,6 +180,18 @@ impl Default for FitSettings {
             max_terms: 50,
             folds: 5,
             seed: 1,
+        }
+    }
+}
+
+impl FitSettings {
+    /// Settings with the given degree, term and fold limits and seed.
+    pub fn new(max_degree: u8, max_terms: usize, folds: usize, seed: u64) -> FitSettings {
+        FitSettings {
+            max_degree,
+            max_terms,
+            folds,
+            seed,
         }
     }
 }

@@ -26,6 +26,7 @@ pub mod index {
 
 /// Bounds and settings of a trim.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct TrimSettings {
     /// α range (rad).
     pub alpha: (f64, f64),

@@ -44,25 +44,28 @@ use crate::solve::newton_bisect;
 
 /// Young's modulus at 37 °C of paper eq. 30 (Pa).
 pub const E_37: f64 = 6.0822e10;
-/// Slope of paper eq. 30 (Pa per °C).
+/// Slope of paper eq. 30 (Pa per °C, equally per K).
 pub const E_SLOPE: f64 = 1.6422e10 / 463.0;
 
 /// Kelvin of 0 °C.
 pub const ZERO_CELSIUS: f64 = 273.15;
 
-/// Young's modulus of paper eq. 30 at `celsius` (Pa). The paper writes eq. 30 in °C; every
-/// other temperature of the library is in kelvin ([`Beam::frequencies`] converts).
+/// Young's modulus of paper eq. 30 at structural temperature `kelvin` (Pa):
+/// `E = E₃₇ − s (T − 310.15 K)`. The paper writes eq. 30 in °C; the slope is the same per
+/// kelvin.
 ///
 /// # Errors
-/// [`Error::OutOfRange`] where eq. 30 gives E ≤ 0 (above 1751 °C) or below −273.15 °C.
-pub fn youngs_modulus(celsius: f64) -> Result<f64> {
-    let max = 37.0 + E_37 / E_SLOPE;
+/// [`Error::OutOfRange`] where eq. 30 gives E ≤ 0 (above 2024 K, 1751 °C) or for a
+/// temperature ≤ 0 K.
+pub fn youngs_modulus(kelvin: f64) -> Result<f64> {
+    let anchor = 37.0 + ZERO_CELSIUS;
+    let max = anchor + E_37 / E_SLOPE;
     check(
-        "structural temperature (°C)",
-        celsius,
-        Limit::Within(-273.15, max - 1e-6),
+        "structural temperature (K)",
+        kelvin,
+        Limit::Within(0.0, max - 1e-6),
     )?;
-    Ok(E_37 - E_SLOPE * (celsius - 37.0))
+    Ok(E_37 - E_SLOPE * (kelvin - anchor))
 }
 
 /// The i-th root (i ≥ 1) of `cos λ cosh λ = 1` (eq. 26).
@@ -244,8 +247,7 @@ impl Beam {
             length: dist.length,
             mass_per_length: dist.mean_line_density(),
             stiffness_ratio: ei,
-            // The vehicle file gives it in °C, as the paper does.
-            reference_temperature: d.structure.reference_temperature + ZERO_CELSIUS,
+            reference_temperature: d.structure.reference_temperature,
             damping: d.structure.damping,
             omega_reference: omega,
         })
@@ -255,8 +257,7 @@ impl Beam {
     /// # Errors
     /// As [`youngs_modulus`].
     pub fn frequencies(&self, kelvin: f64) -> Result<Vec<f64>> {
-        let e = |k: f64| youngs_modulus(k - ZERO_CELSIUS);
-        let ratio = (e(kelvin)? / e(self.reference_temperature)?).sqrt();
+        let ratio = (youngs_modulus(kelvin)? / youngs_modulus(self.reference_temperature)?).sqrt();
         Ok(self.omega_reference.iter().map(|w| w * ratio).collect())
     }
 

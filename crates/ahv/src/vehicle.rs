@@ -24,6 +24,7 @@ use crate::thermal::{Freestream, ThermalModel};
 /// [`Options::default`] (viscous, one mode at 310.15 K, flat earth), and every JSON output
 /// carries the options it ran with (this struct, serialised).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
 pub struct Options {
     /// Flexible modes (1–4 in the paper's studies).
     pub modes: usize,
@@ -50,6 +51,34 @@ impl Default for Options {
             gravity: Gravity::FlatEarth,
             deflection_incidence: false,
         }
+    }
+}
+
+impl Options {
+    /// With `modes` flexible modes.
+    pub fn with_modes(mut self, modes: usize) -> Options {
+        self.modes = modes;
+        self
+    }
+    /// With the structure (and, when viscous, the wall) at `kelvin`.
+    pub fn with_structure_temperature(mut self, kelvin: f64) -> Options {
+        self.structure_temperature = kelvin;
+        self
+    }
+    /// With or without skin friction.
+    pub fn with_viscous(mut self, viscous: bool) -> Options {
+        self.viscous = viscous;
+        self
+    }
+    /// With `gravity`.
+    pub fn with_gravity(mut self, gravity: Gravity) -> Options {
+        self.gravity = gravity;
+        self
+    }
+    /// With or without the static bending's incidence on every panel.
+    pub fn with_deflection_incidence(mut self, on: bool) -> Options {
+        self.deflection_incidence = on;
+        self
     }
 }
 

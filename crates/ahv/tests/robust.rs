@@ -130,11 +130,9 @@ fn random_vehicles_and_states_give_finite_derivatives_or_typed_errors() {
                 prop_assert!(g.mesh.properties().volume > 0.0);
                 let v = Vehicle::new(
                     &d,
-                    Options {
-                        modes,
-                        viscous: seed % 8 == 0, // one vehicle in eight with skin friction
-                        ..Options::default()
-                    },
+                    Options::default()
+                        .with_modes(modes)
+                        .with_viscous(seed % 8 == 0),
                 )
                 .map_err(|e| TestCaseError::fail(e.to_string()))?;
                 let n = if v.options().viscous {

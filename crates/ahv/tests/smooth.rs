@@ -181,11 +181,7 @@ fn exact_jacobians_agree_with_central_differences_over_the_envelope() {
             // that more states are evaluated.
             Vehicle::new(
                 &d,
-                Options {
-                    modes,
-                    viscous,
-                    ..Options::default()
-                },
+                Options::default().with_modes(modes).with_viscous(viscous),
             )
             .unwrap()
             .without_engine_limits()

@@ -106,12 +106,10 @@ pub fn run(args: &DatabaseArgs) -> anyhow::Result<()> {
         altitude: args.altitude,
         holdout: args.holdout,
         seed: args.seed,
-        options: Options {
-            modes: 1,
-            structure_temperature: args.structure_temperature,
-            viscous: args.viscous == OnOff::On,
-            ..Options::default()
-        },
+        options: Options::default()
+            .with_modes(1)
+            .with_structure_temperature(args.structure_temperature)
+            .with_viscous(args.viscous == OnOff::On),
     };
     let start = std::time::Instant::now();
     let db = request.run(&d, &crate::progress::Bars::new(args.json))?;

@@ -56,13 +56,11 @@ pub fn run(args: &DivergenceArgs) -> anyhow::Result<()> {
         alpha: args.alpha.to_radians(),
         elevator: args.elevator.to_radians(),
         fer: args.fer,
-        options: Options {
-            modes: args.modes,
-            structure_temperature: args.structure_temperature,
-            viscous: args.viscous == OnOff::On,
-            deflection_incidence: args.deflection_incidence,
-            ..Options::default()
-        },
+        options: Options::default()
+            .with_modes(args.modes)
+            .with_structure_temperature(args.structure_temperature)
+            .with_viscous(args.viscous == OnOff::On)
+            .with_deflection_incidence(args.deflection_incidence),
     }
     .run(&d)?;
     if args.json {

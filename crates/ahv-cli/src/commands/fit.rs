@@ -78,12 +78,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         None
     };
     let request = FitRequest {
-        settings: FitSettings {
-            max_degree: args.max_degree,
-            max_terms: args.max_terms as usize,
-            folds: args.folds as usize,
-            seed: 1,
-        },
+        settings: FitSettings::new(
+            args.max_degree,
+            args.max_terms as usize,
+            args.folds as usize,
+            1,
+        ),
         database: name,
         altitude: sidecar.as_ref().map_or(25_000.0, |s| s.altitude_m),
         structure_temperature: sidecar

@@ -87,12 +87,10 @@ impl PointArgs {
     fn physics(&self, d: &ahv::description::Description) -> anyhow::Result<Physics> {
         let mut p = self.model.physics(
             d,
-            Options {
-                modes: self.modes,
-                structure_temperature: self.structure_temperature,
-                viscous: self.viscous == OnOff::On,
-                ..Options::default()
-            },
+            Options::default()
+                .with_modes(self.modes)
+                .with_structure_temperature(self.structure_temperature)
+                .with_viscous(self.viscous == OnOff::On),
         )?;
         if let Some(hz) = self.first_mode_hz.filter(|&hz| hz <= 0.0) {
             return Err(crate::bad_input(anyhow::anyhow!(

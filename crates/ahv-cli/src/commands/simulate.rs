@@ -111,17 +111,16 @@ fn doublet(s: &str) -> Result<(f64, f64), String> {
 /// Runs `ahv simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let d = args.vehicle.load()?;
-    let options = Options {
-        modes: args.modes,
-        structure_temperature: args.structure_temperature,
-        viscous: args.viscous == OnOff::On,
-        deflection_incidence: args.deflection_incidence,
-        gravity: if args.round_earth {
+    let options = Options::default()
+        .with_modes(args.modes)
+        .with_structure_temperature(args.structure_temperature)
+        .with_viscous(args.viscous == OnOff::On)
+        .with_deflection_incidence(args.deflection_incidence)
+        .with_gravity(if args.round_earth {
             Gravity::RoundEarth
         } else {
             Gravity::FlatEarth
-        },
-    };
+        });
     let sim = SimulationRequest {
         mach: args.mach,
         altitude: args.altitude,

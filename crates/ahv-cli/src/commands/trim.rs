@@ -39,12 +39,10 @@ pub struct TrimArgs {
 /// Runs `ahv trim`.
 pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
     let d = args.vehicle.load()?;
-    let options = Options {
-        modes: args.modes,
-        structure_temperature: args.structure_temperature,
-        viscous: args.viscous == OnOff::On,
-        ..Options::default()
-    };
+    let options = Options::default()
+        .with_modes(args.modes)
+        .with_structure_temperature(args.structure_temperature)
+        .with_viscous(args.viscous == OnOff::On);
     let r = TrimRequest {
         mach: args.mach,
         altitude: args.altitude,

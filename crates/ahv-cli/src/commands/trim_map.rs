@@ -37,11 +37,11 @@ pub struct MapArgs {
 
 fn map(args: &MapArgs) -> anyhow::Result<TrimMap> {
     let d = args.vehicle.load()?;
-    let physics = Physics::full(Options {
-        viscous: args.viscous == OnOff::On,
-        structure_temperature: args.structure_temperature,
-        ..Options::default()
-    });
+    let physics = Physics::full(
+        Options::default()
+            .with_viscous(args.viscous == OnOff::On)
+            .with_structure_temperature(args.structure_temperature),
+    );
     Ok(TrimMapRequest {
         machs: args.mach.values(),
         altitudes: args.altitude.values(),

@@ -23,7 +23,7 @@ use ahv::study::linear::{LinearRequest, LinearResult, PoleZero, PoleZeroRequest,
 use ahv::study::open_loop::{OpenLoop, OpenLoopRequest};
 use ahv::study::structure::{Modes, ModesRequest};
 use ahv::study::trim::{TrimMap, TrimMapRequest};
-use ahv::study::validation::Comparison;
+use ahv::study::validation::{Comparison, VehicleComparison, VehicleLawsRequest};
 use ahv::study::{Physics, Progress};
 use ahv::vehicle::Options;
 use serde::Serialize;
@@ -45,6 +45,8 @@ pub struct Plan {
     pub response: ResponseRequest,
     /// The divergence sweep.
     pub divergence: DivergenceRequest,
+    /// Fig. 9: the vehicle's laws against exact theory, C_L and C_D against α.
+    pub vehicle_laws: VehicleLawsRequest,
     /// Table 3's database around the cruise trim.
     pub database: DatabaseRequest,
     /// The fits of it.
@@ -134,6 +136,7 @@ impl Plan {
                 ..ResponseRequest::default()
             },
             divergence: DivergenceRequest::default(),
+            vehicle_laws: VehicleLawsRequest::fig9(8.0),
             database: DatabaseRequest {
                 grid: GridChoice::AroundTrim {
                     mach: 8.0,
@@ -206,6 +209,7 @@ pub struct Results {
     pub response: Option<Vec<ResponseCase>>,
     pub divergence: Option<Divergence>,
     pub validation: Option<Vec<Comparison>>,
+    pub vehicle_laws: Option<Vec<VehicleComparison>>,
     pub database: Option<Database>,
     pub fit: Option<FitFile>,
     pub trim_map: Option<TrimMap>,
@@ -406,11 +410,17 @@ impl Plan {
         r.stage(
             "validation",
             "Fig. 9: validation against exact theory",
-            "ahv validate --json".into(),
+            self.vehicle_laws.command_line(v) + " --json --plot data/fig9_laws.svg",
             |r| {
                 let rows = text(ahv::study::validation::pressure_laws())?;
-                r.json("data/validation.json", &rows)?;
+                let vehicle = text(self.vehicle_laws.run(r.d))?;
+                r.file("data/fig9_laws.svg", figures::vehicle_laws(&vehicle));
+                r.json(
+                    "data/validation.json",
+                    &serde_json::json!({ "pressure_laws": rows, "vehicle": vehicle }),
+                )?;
                 r.results.validation = Some(rows);
+                r.results.vehicle_laws = Some(vehicle);
                 Ok(())
             },
         );

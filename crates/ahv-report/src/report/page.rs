@@ -402,6 +402,44 @@ fn aero_section(p: &mut Page<'_>) {
         esc(&p.command("vtk"))
     );
     p.push(&vtk);
+    if let Some(v) = &p.results.vehicle_laws {
+        p.figure(
+            "fig9",
+            "validation",
+            "Fig. 9: the vehicle's C_L and C_D against α with its engineering laws and with exact shock-expansion theory on the same mesh (in place of the paper's CFD)",
+            "data/fig9_laws.svg",
+            "inviscid, δe = 0",
+        );
+        let rows: Vec<Vec<String>> = v
+            .iter()
+            .map(|r| {
+                vec![
+                    num(r.alpha.to_degrees(), 1),
+                    num(r.cl, 5),
+                    num(r.cl_exact, 5),
+                    num(r.cd, 5),
+                    num(r.cd_exact, 5),
+                    num(r.cm, 5),
+                    num(r.cm_exact, 5),
+                ]
+            })
+            .collect();
+        let t = table(
+            "fig9-data",
+            "Fig. 9 data: the vehicle with its laws and with the exact methods",
+            &[
+                "α (deg)",
+                "C_L",
+                "C_L exact",
+                "C_D",
+                "C_D exact",
+                "C_m",
+                "C_m exact",
+            ],
+            &rows,
+        );
+        p.push(&t);
+    }
     if let Some(v) = &p.results.validation {
         let rows: Vec<Vec<String>> = v
             .iter()
@@ -418,8 +456,8 @@ fn aero_section(p: &mut Page<'_>) {
             })
             .collect();
         let t = table(
-            "fig9",
-            "Fig. 9 (in place of the paper's CFD): surface-pressure laws against exact theory — wedges against the oblique shock, cones against Taylor–Maccoll",
+            "fig9-laws",
+            "Fig. 9, the laws one by one: surface pressure against exact theory — wedges against the oblique shock, cones against Taylor–Maccoll",
             &[
                 "body",
                 "law",

@@ -16,6 +16,7 @@ use crate::scalar::{Scalar, smooth_max, smooth_min, smootherstep, smoothstep};
 
 /// Which K(δ) Dahlem–Buck uses above 22.5° (paper eq. 2, 4–6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum DahlemBuckK {
     /// K = 2, the S/HABP Mark IV form (continuous at 22.5° by itself).
     Newtonian,

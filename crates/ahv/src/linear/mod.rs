@@ -16,9 +16,10 @@
 //! (Emami-Naeini & Van Dooren, Automatica 18, 1982), equivalently the eigenvalues of the
 //! zero dynamics (Isidori, *Nonlinear Control Systems*, 3rd ed., §4.3): with relative
 //! degree r, the closed loop `A − b c Aʳ/(c Aʳ⁻¹ b)` restricted to `ker[c; …; c Aʳ⁻¹]`.
-//! [`siso_zeros`] computes the latter, which needs only a standard eigenvalue problem.
+//! [`siso_zeros`] computes the former by QZ ([`crate::linalg::transmission_zeros`]); the
+//! latter is its independent check in the tests.
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
@@ -246,48 +247,6 @@ fn classify(p: &[f64], oscillatory: bool) -> ModeKind {
         .map_or(slow, |g| g.0)
 }
 
-/// Balances `a` by a diagonal similarity `D⁻¹AD` (powers of two, Parlett–Reinsch) so that
-/// eigenvectors of states with very different units (m, rad, m/s) are computed accurately.
-fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
-    let n = a.nrows();
-    let mut m = a.clone();
-    let mut d = vec![1.0; n];
-    for _ in 0..50 {
-        let mut done = true;
-        for i in 0..n {
-            let c: f64 = (0..n).filter(|&k| k != i).map(|k| m[(k, i)].abs()).sum();
-            let r: f64 = (0..n).filter(|&k| k != i).map(|k| m[(i, k)].abs()).sum();
-            if c == 0.0 || r == 0.0 {
-                continue;
-            }
-            let mut f = 1.0;
-            let (mut cc, mut rr) = (c, r);
-            while cc < rr / 2.0 {
-                cc *= 2.0;
-                rr /= 2.0;
-                f *= 2.0;
-            }
-            while cc > rr * 2.0 {
-                cc /= 2.0;
-                rr *= 2.0;
-                f /= 2.0;
-            }
-            if (cc + rr) < 0.95 * (c + r) {
-                done = false;
-                d[i] *= f;
-                for k in 0..n {
-                    m[(i, k)] /= f;
-                    m[(k, i)] *= f;
-                }
-            }
-        }
-        if done {
-            break;
-        }
-    }
-    (m, d)
-}
-
 /// Poles of `a` with damping, frequency, participation factors and names, sorted by
 /// decreasing frequency.
 ///
@@ -330,77 +289,34 @@ pub fn modes(a: &DMatrix<f64>) -> Result<Vec<Mode>> {
     Ok(out)
 }
 
-/// Transmission zeros of the channel from input column `b` to output row `c` (module
-/// docs), sorted by increasing magnitude.
+/// Transmission zeros of the channel from input column `b` to output row `c`, sorted by
+/// increasing magnitude: [`crate::linalg::transmission_zeros`] of `(A, b, c, 0)`, with real
+/// and imaginary parts below `1e-10 ‖A‖_F` snapped to zero (γ's zero at the origin: every
+/// equilibrium has γ = 0, so δe → γ has no DC gain, and round-off must not make it a
+/// right-half-plane zero).
 ///
 /// # Errors
-/// [`Error::NonFinite`] for a channel that is identically zero (`c Aᵏ b = 0` for all k).
+/// [`Error::NonFinite`] for a channel that is identically zero (`c Aᵏ b = 0` for all k);
+/// [`Error::OutOfRange`] for inconsistent lengths or a non-finite entry.
 pub fn siso_zeros(a: &DMatrix<f64>, b: &[f64], c: &[f64]) -> Result<Vec<Complex<f64>>> {
     let n = a.nrows();
-    let (bal, d) = balance(a);
-    // The same similarity on b and c leaves the zeros unchanged.
-    let b = DVector::from_fn(n, |i, _| b[i] / d[i]);
-    let c = DVector::from_fn(n, |i, _| c[i] * d[i]);
-    // Relative degree r: the first k with c Aᵏ⁻¹ b ≠ 0; the rows c Aʲ (j < r) span the
-    // output and its first r − 1 derivatives.
-    let a_norm = bal.norm().max(1e-300);
-    let mut rows: Vec<DVector<f64>> = vec![c.clone()];
-    let mut markov = c.dot(&b);
-    while markov.abs() <= 1e-12 * c.norm() * b.norm() * a_norm.powi(rows.len() as i32 - 1) {
-        if rows.len() == n {
-            return Err(Error::NonFinite {
-                quantity: "transmission zeros of an identically zero channel",
-            });
-        }
-        let next = bal.transpose() * rows[rows.len() - 1].clone();
-        markov = next.dot(&b);
-        rows.push(next);
-    }
-    let r = rows.len();
-    let last = bal.transpose() * rows[r - 1].clone(); // (c Aʳ)ᵀ
-    // Zero dynamics: u = −(c Aʳ x)/(c Aʳ⁻¹ b) keeps x in ker[c; …; c Aʳ⁻¹], where the
-    // closed loop A − b c Aʳ/(c Aʳ⁻¹ b) has the zeros as eigenvalues.
-    let closed = &bal - &b * last.transpose() / markov;
-    // Orthonormal basis of that kernel: orthonormalise the rows, then complete with unit
-    // vectors and keep what is left over.
-    let mut basis: Vec<DVector<f64>> = vec![];
-    let orth = |mut v: DVector<f64>, basis: &mut Vec<DVector<f64>>| -> Option<DVector<f64>> {
-        let n0 = v.norm();
-        for _ in 0..2 {
-            for q in basis.iter() {
-                let s = q.dot(&v);
-                v -= q * s;
-            }
-        }
-        let norm = v.norm();
-        (norm > 1e-8 * n0).then(|| v / norm)
-    };
-    for row in &rows {
-        if let Some(q) = orth(row.clone(), &mut basis) {
-            basis.push(q);
-        }
-    }
-    let span = basis.len();
-    for i in 0..n {
-        if basis.len() == n {
-            break;
-        }
-        let e = DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
-        if let Some(q) = orth(e, &mut basis) {
-            basis.push(q);
-        }
-    }
-    if n == span {
-        return Ok(vec![]);
-    }
-    let kernel = DMatrix::from_columns(&basis[span..]);
-    let reduced = kernel.transpose() * closed * &kernel;
-    // Parts below round-off of the balanced matrix are zero (γ's zero at the origin: every
-    // equilibrium has γ = 0, so δe → γ has no DC gain).
-    let tiny = 1e-10 * a_norm;
+    let zeros = crate::linalg::transmission_zeros(
+        a,
+        &DMatrix::from_column_slice(b.len(), 1, b),
+        &DMatrix::from_row_slice(1, c.len(), c),
+        &DMatrix::zeros(1, 1),
+    )
+    .map_err(|e| match e {
+        // The pencil of a SISO channel is singular only when the channel is zero.
+        Error::NonFinite { .. } => Error::NonFinite {
+            quantity: "transmission zeros of an identically zero channel",
+        },
+        e => e,
+    })?;
+    debug_assert!(zeros.len() < n.max(1));
+    let tiny = 1e-10 * a.norm();
     let snap = |v: f64| if v.abs() < tiny { 0.0 } else { v };
-    let mut zeros: Vec<Complex<f64>> = reduced
-        .complex_eigenvalues()
+    let mut zeros: Vec<Complex<f64>> = zeros
         .iter()
         .map(|z| Complex::new(snap(z.re), snap(z.im)))
         .collect();

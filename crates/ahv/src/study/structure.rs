@@ -65,7 +65,7 @@ impl ModesRequest {
         let scale = (beam.mass_per_length * beam.length).sqrt();
         Ok(Modes {
             temperature: self.temperature,
-            youngs_modulus: youngs_modulus(self.temperature - crate::structure::ZERO_CELSIUS)?,
+            youngs_modulus: youngs_modulus(self.temperature)?,
             length_m: beam.length,
             mass_per_length_kg_m: beam.mass_per_length,
             damping: beam.damping,

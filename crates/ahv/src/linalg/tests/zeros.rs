@@ -87,10 +87,90 @@ fn zeros_of_a_two_by_two_system() {
     assert!((z[1] - Complex::new(-4.0, 0.0)).norm() < 1e-12, "{z:?}");
 }
 
+/// The zeros as eigenvalues of the zero dynamics (Isidori, *Nonlinear Control Systems*, 3rd
+/// ed., §4.3): with relative degree r, the closed loop `A − b c Aʳ/(c Aʳ⁻¹ b)` restricted to
+/// `ker[c; …; c Aʳ⁻¹]` — a method independent of the pencil's, kept as the tests' oracle.
+fn zero_dynamics(
+    a: &DMatrix<f64>,
+    b: &[f64],
+    c: &[f64],
+) -> crate::error::Result<Vec<Complex<f64>>> {
+    let n = a.nrows();
+    let (bal, d) = crate::linalg::balance::balance(a);
+    // The same similarity on b and c leaves the zeros unchanged.
+    let b = DVector::from_fn(n, |i, _| b[i] / d[i]);
+    let c = DVector::from_fn(n, |i, _| c[i] * d[i]);
+    // Relative degree r: the first k with c Aᵏ⁻¹ b ≠ 0; the rows c Aʲ (j < r) span the
+    // output and its first r − 1 derivatives.
+    let a_norm = bal.norm().max(1e-300);
+    let mut rows: Vec<DVector<f64>> = vec![c.clone()];
+    let mut markov = c.dot(&b);
+    while markov.abs() <= 1e-12 * c.norm() * b.norm() * a_norm.powi(rows.len() as i32 - 1) {
+        if rows.len() == n {
+            return Err(Error::NonFinite {
+                quantity: "transmission zeros of an identically zero channel",
+            });
+        }
+        let next = bal.transpose() * rows[rows.len() - 1].clone();
+        markov = next.dot(&b);
+        rows.push(next);
+    }
+    let r = rows.len();
+    let last = bal.transpose() * rows[r - 1].clone(); // (c Aʳ)ᵀ
+    // Zero dynamics: u = −(c Aʳ x)/(c Aʳ⁻¹ b) keeps x in ker[c; …; c Aʳ⁻¹], where the
+    // closed loop A − b c Aʳ/(c Aʳ⁻¹ b) has the zeros as eigenvalues.
+    let closed = &bal - &b * last.transpose() / markov;
+    // Orthonormal basis of that kernel: orthonormalise the rows, then complete with unit
+    // vectors and keep what is left over.
+    let mut basis: Vec<DVector<f64>> = vec![];
+    let orth = |mut v: DVector<f64>, basis: &mut Vec<DVector<f64>>| -> Option<DVector<f64>> {
+        let n0 = v.norm();
+        for _ in 0..2 {
+            for q in basis.iter() {
+                let s = q.dot(&v);
+                v -= q * s;
+            }
+        }
+        let norm = v.norm();
+        (norm > 1e-8 * n0).then(|| v / norm)
+    };
+    for row in &rows {
+        if let Some(q) = orth(row.clone(), &mut basis) {
+            basis.push(q);
+        }
+    }
+    let span = basis.len();
+    for i in 0..n {
+        if basis.len() == n {
+            break;
+        }
+        let e = DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
+        if let Some(q) = orth(e, &mut basis) {
+            basis.push(q);
+        }
+    }
+    if n == span {
+        return Ok(vec![]);
+    }
+    let kernel = DMatrix::from_columns(&basis[span..]);
+    let reduced = kernel.transpose() * closed * &kernel;
+    // Parts below round-off of the balanced matrix are zero (γ's zero at the origin: every
+    // equilibrium has γ = 0, so δe → γ has no DC gain).
+    let tiny = 1e-10 * a_norm;
+    let snap = |v: f64| if v.abs() < tiny { 0.0 } else { v };
+    let mut zeros: Vec<Complex<f64>> = reduced
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| Complex::new(snap(z.re), snap(z.im)))
+        .collect();
+    zeros.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
+    Ok(zeros)
+}
+
 #[test]
-fn zeros_agree_with_siso_zeros_on_seeded_random_systems() {
+fn zeros_agree_with_the_zero_dynamics_on_seeded_random_systems() {
     // Sorted by magnitude then imaginary part, each zero within 1e-8 (1 + |z|) of the zero
-    // dynamics' (`crate::linear::siso_zeros`); random systems of relative degree 1, and of
+    // dynamics' ([`zero_dynamics`]); random systems of relative degree 1, and of
     // higher degree by making c orthogonal to b, A b.
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut worst = 0.0f64;
@@ -122,7 +202,7 @@ fn zeros_agree_with_siso_zeros_on_seeded_random_systems() {
                 let ours = transmission_zeros(&a, &b, &c, &DMatrix::zeros(1, 1)).unwrap();
                 let bv: Vec<f64> = b.iter().copied().collect();
                 let cv: Vec<f64> = c.iter().copied().collect();
-                let theirs = crate::linear::siso_zeros(&a, &bv, &cv).unwrap();
+                let theirs = zero_dynamics(&a, &bv, &cv).unwrap();
                 assert_eq!(
                     ours.len(),
                     theirs.len(),
@@ -138,7 +218,7 @@ fn zeros_agree_with_siso_zeros_on_seeded_random_systems() {
             }
         }
     }
-    eprintln!("transmission_zeros vs siso_zeros, {systems} random SISO systems: {worst:.3e}");
+    eprintln!("transmission_zeros vs zero dynamics, {systems} random SISO systems: {worst:.3e}");
 }
 
 #[test]
