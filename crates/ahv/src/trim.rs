@@ -11,6 +11,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::atmosphere::G0;
 use crate::error::{Error, Limit, Result, check};
+use crate::linalg::damped_step;
 pub use crate::model::TrimSettings;
 use crate::model::{Model, index};
 
@@ -329,29 +330,17 @@ fn solve<M: Model>(
         };
         let held_low = |k: usize| z[k] <= lower[k] + 1e-12 * (1.0 + lower[k].abs());
         let held_high = |k: usize| z[k] >= top(k) - 1e-9 * (1.0 + top(k).abs());
-        // Levenberg–Marquardt step: (JᵀJ + λ diag JᵀJ) Δ = −Jᵀ r, λ adapted by the outcome;
-        // an unknown on a bound that the step would push out is held there (projected
-        // Gauss–Newton: its row and column leave the system).
+        // Levenberg–Marquardt step ([`damped_step`]), λ adapted by the outcome; an unknown
+        // on a bound that the step would push out is held there (projected Gauss–Newton).
         let r0 = DVector::from_column_slice(&r);
-        let jtj = j.transpose() * &j;
-        let jtr = j.transpose() * &r0;
         let mut accepted = false;
         let mut last_error = None;
         let mut refused_at_choke = None;
         for _ in 0..12 {
             let lm = |held: &[bool; 3]| {
-                let mut a = jtj.clone();
-                let mut rhs = -&jtr;
-                for k in 0..unknowns {
-                    a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
-                }
-                for k in (0..3).filter(|&k| held[k]) {
-                    a.row_mut(k).fill(0.0);
-                    a.column_mut(k).fill(0.0);
-                    a[(k, k)] = 1.0;
-                    rhs[k] = 0.0;
-                }
-                a.lu().solve(&rhs)
+                let mut all = vec![false; unknowns];
+                all[..3].copy_from_slice(held);
+                damped_step(&j, &r0, lambda, &all)
             };
             let mut held = [false; 3];
             let mut step = lm(&held);

@@ -18,6 +18,9 @@
 //!   ([`crate::model::Model::derivatives_along`]: the coupled vehicle's SIMD tangent pass).
 //! - [`least_squares`]: `min ‖Ax − b‖₂` by Householder QR with column pivoting, or by the
 //!   truncated SVD when `A` is rank-deficient (Golub & Van Loan §5.4–5.5).
+//! - [`damped_step`]: the Levenberg–Marquardt step with unknowns held on their bounds, the
+//!   linear algebra of the trim's bounded iteration ([`crate::trim`] keeps the policy: the
+//!   bounds, the thermal-choking projection, λ, the stopping rules, which are the trim's).
 //!
 //! Every routine checks its inputs are finite and returns a typed [`Error`] rather than
 //! panicking on them.
@@ -28,12 +31,14 @@ use nalgebra::DMatrix;
 use crate::error::{Error, Limit, Result};
 
 mod balance;
+mod damped;
 mod eig;
 mod jacobian;
 mod lstsq;
 mod participation;
 mod zeros;
 
+pub use damped::damped_step;
 pub use eig::{Eigen, eig};
 pub use jacobian::{jacobian, model_jacobian};
 pub use lstsq::least_squares;
