@@ -238,6 +238,77 @@ pub fn simulate<M: Model>(
     integrate(&mut f, x0, duration, output_step, method)
 }
 
+/// Simulates `model` from `x0` under a sampled-data controller: at every output time
+/// `t_k = k·output_step` the controls `u_k = controller(t_k, x(t_k))` are computed and held
+/// over `[t_k, t_k+1)` (zero-order hold, as a digital flight computer applies them; Franklin,
+/// Powell & Workman, *Digital Control of Dynamic Systems*, 3rd ed., §4.3), so the controller
+/// runs once per sample, whatever the integrator's stages. Returns the trajectory and the
+/// controls of each sample (the last one held at the final time).
+///
+/// # Errors
+/// As [`simulate`]; the controller's own error (with its time); a control that is not
+/// finite.
+pub fn simulate_sampled<M: Model>(
+    model: &M,
+    x0: &[f64],
+    mut controller: impl FnMut(f64, &[f64]) -> Result<[f64; 2]>,
+    duration: f64,
+    output_step: f64,
+    method: Method,
+) -> Result<(Trajectory, Vec<[f64; 2]>)> {
+    check(
+        "initial state length",
+        x0.len() as f64,
+        Limit::Within(model.states() as f64, model.states() as f64),
+    )?;
+    check("duration (s)", duration, Limit::Above(0.0))?;
+    check(
+        "output step (s)",
+        output_step,
+        Limit::Within(1e-9, duration),
+    )?;
+    let samples = (duration / output_step + 1e-9).floor() as usize;
+    let at = |time: f64| {
+        move |e: Error| Error::AtTime {
+            time,
+            error: Box::new(e),
+        }
+    };
+    let mut traj = Trajectory {
+        time: vec![0.0],
+        states: vec![x0.to_vec()],
+        evaluations: 0,
+    };
+    let mut controls = Vec::with_capacity(samples + 1);
+    let mut x = x0.to_vec();
+    for k in 0..samples {
+        let t = k as f64 * output_step;
+        let u = controller(t, &x).map_err(at(t))?;
+        for (i, v) in u.iter().enumerate() {
+            check(
+                if i == 0 {
+                    "controller's elevator (rad)"
+                } else {
+                    "controller's fuel equivalence ratio"
+                },
+                *v,
+                Limit::Finite,
+            )
+            .map_err(at(t))?;
+        }
+        controls.push(u);
+        let mut f = |s: f64, x: &[f64]| model.derivatives_f64(x, &u).map_err(at(t + s));
+        let piece = integrate(&mut f, &x, output_step, output_step, method)?;
+        traj.evaluations += piece.evaluations;
+        x = piece.states.last().cloned().unwrap_or(x);
+        traj.time.push((k + 1) as f64 * output_step);
+        traj.states.push(x.clone());
+    }
+    let t = samples as f64 * output_step;
+    controls.push(controller(t, &x).map_err(at(t))?);
+    Ok((traj, controls))
+}
+
 /// Poles of the flexible subsystem at state `x` and controls `u` with the rigid states
 /// frozen: the eigenvalues of ∂(η̇, η̈)/∂(η, η̇) (2n × 2n, exact derivatives by dual numbers).
 /// A pole with positive real part is a structural (aeroelastic) divergence or flutter.
@@ -400,6 +471,101 @@ mod tests {
             assert!((re + 0.02 * 19.6).abs() < 1e-12);
             assert!((im.abs() - 19.6 * (1.0f64 - 0.0004).sqrt()).abs() < 1e-12);
         }
+    }
+
+    /// One mode forced by the elevator: η̈ + 2ζωη̇ + ω²η = δe (the rigid states free).
+    struct Forced;
+    impl Model for Forced {
+        fn modes(&self) -> usize {
+            1
+        }
+        fn derivatives<T: crate::scalar::Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
+            let forces = Forces {
+                thrust: T::cst(0.0),
+                lift: T::cst(0.0),
+                drag: T::cst(0.0),
+                moment: T::cst(0.0),
+                generalized: vec![u[0]],
+            };
+            Ok(equations_of_motion(
+                x,
+                &forces,
+                1.0,
+                1.0,
+                Gravity::FlatEarth,
+                &[19.6],
+                0.02,
+            ))
+        }
+    }
+
+    #[test]
+    fn a_constant_controller_flies_the_open_loop_trajectory_bit_for_bit() {
+        let x0 = [100.0, 0.0, 0.0, 0.0, 1000.0, 0.1, 0.0];
+        let method = Method::Rk4 { step: 0.01 };
+        let open = simulate(&Forced, &x0, |_| [0.3, 0.0], 1.0, 0.01, method).unwrap();
+        let mut calls = 0;
+        let (closed, u) = simulate_sampled(
+            &Forced,
+            &x0,
+            |_, _| {
+                calls += 1;
+                Ok([0.3, 0.0])
+            },
+            1.0,
+            0.01,
+            method,
+        )
+        .unwrap();
+        assert_eq!(closed.states, open.states);
+        assert_eq!(closed.time.len(), open.time.len());
+        // Once per sample and once at the end.
+        assert_eq!((calls, u.len()), (101, 101));
+    }
+
+    #[test]
+    fn sampled_rate_feedback_adds_its_damping() {
+        // δe = −k η̇ gives ζ' = ζ + k/(2ω): the envelope decays as e^{−ζ'ωt}. Sampled at
+        // 1 ms (ω·T = 0.02) the hold's half-sample delay changes ζ' by about ωT/2·k/(2ω)·…,
+        // well under a per cent over 2 s.
+        let (omega, zeta, k) = (19.6, 0.02, 2.0);
+        let x0 = [100.0, 0.0, 0.0, 0.0, 1000.0, 0.1, 0.0];
+        let (tr, _) = simulate_sampled(
+            &Forced,
+            &x0,
+            |_, x| Ok([-k * x[6], 0.0]),
+            2.0,
+            1e-3,
+            Method::Rk4 { step: 1e-3 },
+        )
+        .unwrap();
+        let zeta_closed = zeta + k / (2.0 * omega);
+        // Energy-like amplitude √(η² + (η̇/ω)²) follows the envelope.
+        let amp = |x: &[f64]| (x[5] * x[5] + (x[6] / omega).powi(2)).sqrt();
+        let end = amp(tr.states.last().unwrap());
+        let expect = 0.1 * (-zeta_closed * omega * 2.0).exp();
+        assert!((end / expect - 1.0).abs() < 0.03, "{end} vs {expect}");
+        let open_expect = 0.1 * (-zeta * omega * 2.0).exp();
+        assert!(end < 0.5 * open_expect);
+    }
+
+    #[test]
+    fn a_controller_error_or_nan_is_typed_with_its_time() {
+        let x0 = [100.0, 0.0, 0.0, 0.0, 1000.0, 0.0, 0.0];
+        let method = Method::Rk4 { step: 0.1 };
+        let e = simulate_sampled(
+            &Forced,
+            &x0,
+            |t, _| Ok([if t > 0.25 { f64::NAN } else { 0.0 }, 0.0]),
+            1.0,
+            0.1,
+            method,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, Error::AtTime { time, .. } if (time - 0.3).abs() < 1e-12),
+            "{e}"
+        );
     }
 
     #[test]

@@ -136,6 +136,10 @@ pub enum Error {
         altitude_m: f64,
         /// Which limit binds, or why the iteration stopped.
         reason: String,
+        /// The control limit the iteration ended against, if one binds.
+        limit: Option<TrimLimit>,
+        /// The scaled residual (max-norm) of every iteration, the last included.
+        residuals: Vec<f64>,
     },
     /// A simulation left a model's validity at some time.
     #[error("at t = {time:.4} s: {error}")]
@@ -174,6 +178,17 @@ pub enum Error {
         /// Iterations spent.
         iterations: usize,
     },
+}
+
+/// A control limit that keeps a trim from being found.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TrimLimit {
+    /// `"angle of attack"`, `"elevator deflection"` or `"fuel equivalence ratio"`.
+    pub quantity: &'static str,
+    /// `"lower"`, `"upper"` or `"thermal-choking"` (δT's limit where the combustor chokes).
+    pub bound: &'static str,
+    /// The bound's value (rad for angles, δT dimensionless).
+    pub value: f64,
 }
 
 /// `Result` with the library's [`Error`].

@@ -10,7 +10,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::atmosphere::G0;
-use crate::error::{Error, Limit, Result, check};
+use crate::error::{Error, Limit, Result, TrimLimit, check};
 use crate::linalg::damped_step;
 pub use crate::model::TrimSettings;
 use crate::model::{Model, index};
@@ -96,8 +96,7 @@ fn multi_start(
     attempt: impl Fn(Option<&Trim>) -> Result<Trim>,
 ) -> Result<Trim> {
     let mut first = attempt(None);
-    let binds =
-        |e: &Error| matches!(e, Error::TrimNotFound { reason, .. } if reason.contains("limit"));
+    let binds = |e: &Error| matches!(e, Error::TrimNotFound { limit: Some(_), .. });
     let mut binds_first = false;
     // A stall, or an engine that cannot run at the guess (its α unstarts the inlet), is
     // worth another start; a binding limit is not.
@@ -226,13 +225,22 @@ fn solve<M: Model>(
         "fuel equivalence ratio",
     ];
     let mut lambda = 1e-3;
-    let fail = |reason: String| Error::TrimNotFound {
-        mach,
-        altitude_m: altitude,
-        reason,
+    // `history` holds the scaled residuals of the iterations before; `norm` is the last.
+    let fail = |reason: String, limit: Option<TrimLimit>, history: &[f64], norm: f64| {
+        let mut residuals = history.to_vec();
+        if residuals.last() != Some(&norm) {
+            residuals.push(norm);
+        }
+        Error::TrimNotFound {
+            mach,
+            altitude_m: altitude,
+            reason,
+            limit,
+            residuals,
+        }
     };
     // The bound an unconverged iteration is pressed against, if any.
-    let pressed = |z: &[f64], norm: f64| -> Option<Error> {
+    let pressed = |z: &[f64], history: &[f64], norm: f64| -> Option<Error> {
         (0..3).find_map(|k| {
             let at_lower = z[k] <= lower[k] + 1e-12 * (1.0 + lower[k].abs());
             let at_upper = z[k] >= upper[k] - 1e-12 * (1.0 + upper[k].abs());
@@ -241,11 +249,21 @@ fn solve<M: Model>(
                 (_, true) => (upper[k], "upper"),
                 _ => return None,
             };
+            let limit = TrimLimit {
+                quantity: names[k],
+                bound: which,
+                value: bound,
+            };
             let bound = if k < 2 { bound.to_degrees() } else { bound };
-            Some(fail(format!(
-                "{} reaches its {which} limit {bound:.4} (scaled residual {norm:.3e})",
-                names[k]
-            )))
+            Some(fail(
+                format!(
+                    "{} reaches its {which} limit {bound:.4} (scaled residual {norm:.3e})",
+                    names[k]
+                ),
+                Some(limit),
+                history,
+                norm,
+            ))
         })
     };
     // Exact Newton: every point is evaluated with its Jacobian, the model's directional
@@ -277,16 +295,26 @@ fn solve<M: Model>(
             r => (r, None),
         }
     };
-    let choked = |z: &[f64], choke: Option<f64>, norm: f64| {
+    let choking = |value: f64| TrimLimit {
+        quantity: names[2],
+        bound: "thermal-choking",
+        value,
+    };
+    let choked = |z: &[f64], choke: Option<f64>, history: &[f64], norm: f64| {
         choke.filter(|&l| z[2] >= l * (1.0 - 1e-6)).map(|l| {
-            fail(format!(
-                "fuel equivalence ratio reaches its thermal-choking limit {l:.4} \
-                 (scaled residual {norm:.3e})"
-            ))
+            fail(
+                format!(
+                    "fuel equivalence ratio reaches its thermal-choking limit {l:.4} \
+                     (scaled residual {norm:.3e})"
+                ),
+                Some(choking(l)),
+                history,
+                norm,
+            )
         })
     };
-    let binding = |z: &[f64], choke: Option<f64>, norm: f64| {
-        pressed(z, norm).or_else(|| choked(z, choke, norm))
+    let binding = |z: &[f64], choke: Option<f64>, history: &[f64], norm: f64| {
+        pressed(z, history, norm).or_else(|| choked(z, choke, history, norm))
     };
     let amax = |r: &[f64]| r.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let (first, mut choke) = projected(&mut z);
@@ -316,7 +344,7 @@ fn solve<M: Model>(
         if let Some(&before) = history.len().checked_sub(3).map(|k| &history[k])
             && met_bound
             && norm > 0.99 * before
-            && let Some(e) = binding(&z, choke, norm)
+            && let Some(e) = binding(&z, choke, &history, norm)
         {
             return Err(e);
         }
@@ -392,27 +420,40 @@ fn solve<M: Model>(
             lambda *= 10.0;
         }
         if !accepted {
-            if let Some(e) = binding(&z, choke, norm) {
+            if let Some(e) = binding(&z, choke, &history, norm) {
                 return Err(e);
             }
             let why = last_error.map_or_else(String::new, |e| {
                 format!("; the model refused the last step: {e}")
             });
             if let Some(l) = refused_at_choke {
-                return Err(fail(format!(
-                    "the steps toward a trim meet the thermal-choking limit of the fuel \
-                     equivalence ratio ({l:.4} at the last; scaled residual {norm:.3e}){why}"
-                )));
+                return Err(fail(
+                    format!(
+                        "the steps toward a trim meet the thermal-choking limit of the fuel \
+                         equivalence ratio ({l:.4} at the last; scaled residual {norm:.3e}){why}"
+                    ),
+                    Some(choking(l)),
+                    &history,
+                    norm,
+                ));
             }
-            return Err(fail(format!(
-                "the iteration stalled at scaled residual {norm:.3e}{why}"
-            )));
+            return Err(fail(
+                format!("the iteration stalled at scaled residual {norm:.3e}{why}"),
+                None,
+                &history,
+                norm,
+            ));
         }
     }
-    Err(binding(&z, choke, norm).unwrap_or_else(|| {
-        fail(format!(
-            "no convergence in {} iterations (scaled residual {norm:.3e})",
-            s.max_iterations
-        ))
+    Err(binding(&z, choke, &history, norm).unwrap_or_else(|| {
+        fail(
+            format!(
+                "no convergence in {} iterations (scaled residual {norm:.3e})",
+                s.max_iterations
+            ),
+            None,
+            &history,
+            norm,
+        )
     }))
 }

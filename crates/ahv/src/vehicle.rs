@@ -808,23 +808,28 @@ mod trim_tests {
         // (Rayleigh flow): the trim ends pressed against that moving limit of δT, not in a
         // stall, and says so.
         let d = Description::default_vehicle();
-        let opts = Options {
-            viscous: false,
-            ..Options::default()
-        };
-        let v = Vehicle::new(&d, opts).unwrap();
+        let v = Vehicle::new(&d, Options::default().with_viscous(false)).unwrap();
         let e = trim(&v, 6.5, 31_000.0).unwrap_err();
-        let crate::Error::TrimNotFound { reason, .. } = &e else {
+        let crate::Error::TrimNotFound {
+            reason,
+            limit: Some(limit),
+            residuals,
+            ..
+        } = &e
+        else {
             panic!("{e}");
         };
         assert!(reason.contains("thermal-choking limit"), "{reason}");
-        // The limit is the δT that brings the combustor exit to Mach 1 there.
-        let limit: f64 = reason
-            .split("limit ")
-            .nth(1)
-            .and_then(|t| t.split_whitespace().next())
-            .and_then(|t| t.parse().ok())
-            .unwrap();
-        assert!(limit > 0.0 && limit < 1.0, "{limit}");
+        assert_eq!(
+            (limit.quantity, limit.bound),
+            ("fuel equivalence ratio", "thermal-choking")
+        );
+        // The limit is the δT that brings the combustor exit to Mach 1 there; the text
+        // prints it to four places.
+        assert!(limit.value > 0.0 && limit.value < 1.0, "{limit:?}");
+        assert!(reason.contains(&format!("{:.4}", limit.value)), "{reason}");
+        // Every iteration's residual, none rising (each accepted step lowers it).
+        assert!(residuals.len() >= 2, "{residuals:?}");
+        assert!(residuals.windows(2).all(|w| w[1] <= w[0]), "{residuals:?}");
     }
 }

@@ -189,7 +189,22 @@ impl AeroSweepRequest {
     /// # Errors
     /// Conditions outside the methods' validity; an empty or oversized sweep.
     pub fn run(&self, body: &AeroBody) -> Result<Vec<AeroRow>> {
-        let conditions = self.conditions()?;
+        self.run_at(body, &self.conditions()?)
+    }
+
+    /// The coefficients at `conditions` (each with its own Mach, α, δe and speed) in this
+    /// request's atmosphere, viscosity and wall, in order — the grid's `machs`, `alphas`
+    /// and `elevators` unused: the entry for scattered points (the Python package's
+    /// vectorised `aero`).
+    ///
+    /// # Errors
+    /// As [`AeroSweepRequest::run`].
+    pub fn run_at(
+        &self,
+        body: &AeroBody,
+        conditions: &[FlowCondition<f64>],
+    ) -> Result<Vec<AeroRow>> {
+        check_count("aerodynamic conditions", conditions.len())?;
         let air = self.air()?;
         let thermal = self.thermal(body);
         let results: Vec<(Coefficients<f64>, Option<f64>)> = if self.viscous {
@@ -204,14 +219,14 @@ impl AeroSweepRequest {
                 .collect::<Result<_>>()?
         } else {
             body.model
-                .sweep(&conditions)?
+                .sweep(conditions)?
                 .into_iter()
                 .map(|k| (k, None))
                 .collect()
         };
         Ok(results
             .into_iter()
-            .zip(&conditions)
+            .zip(conditions)
             .map(|((r, wall), c)| AeroRow {
                 mach: c.mach,
                 altitude_m: self.altitude,
