@@ -6,9 +6,9 @@
 //! DIR and renamed over it only once complete, so a failed run never leaves a half-written
 //! report nor clobbers an earlier one.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use ahv_report::report::{Plan, Report};
+use ahv_report::report::Plan;
 use anyhow::Context;
 use clap::Args;
 
@@ -30,20 +30,6 @@ pub struct ReportArgs {
     json: bool,
 }
 
-/// Writes the report's files into `dir`.
-fn write_files(dir: &Path, report: &Report) -> anyhow::Result<()> {
-    for (path, bytes) in &report.files {
-        let path = dir.join(path);
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)?;
-        }
-        std::fs::write(&path, bytes)
-            .with_context(|| format!("cannot write '{}'", path.display()))?;
-    }
-    std::fs::write(dir.join("index.html"), &report.page)?;
-    Ok(())
-}
-
 /// Runs `ahv report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let (d, text) = vehicle::load_with_text(args.vehicle.vehicle.as_deref())?;
@@ -55,33 +41,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let name = args.vehicle.name();
     let bars = crate::progress::Bars::new(args.json);
     let report = plan.run(&d, name.as_deref(), &text, &bars)?;
-    let parent = match args.out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&parent)
-        .with_context(|| format!("cannot create '{}'", parent.display()))?;
-    let folder = args
-        .out
-        .file_name()
-        .map_or_else(|| "report".into(), |n| n.to_string_lossy().into_owned());
-    let build = parent.join(format!(".{folder}.tmp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&build);
-    if let Err(e) = write_files(&build, &report) {
-        let _ = std::fs::remove_dir_all(&build);
-        return Err(e);
-    }
-    // Replace DIR only now that the new report is complete.
-    if args.out.exists() {
-        let old = parent.join(format!(".{folder}.old-{}", std::process::id()));
-        std::fs::rename(&args.out, &old)
-            .with_context(|| format!("cannot replace '{}'", args.out.display()))?;
-        std::fs::rename(&build, &args.out)?;
-        let _ = std::fs::remove_dir_all(&old);
-    } else {
-        std::fs::rename(&build, &args.out)
-            .with_context(|| format!("cannot write '{}'", args.out.display()))?;
-    }
+    report
+        .write(&args.out)
+        .with_context(|| format!("cannot write the report to '{}'", args.out.display()))?;
     let total: f64 = report.stages.iter().map(|o| o.seconds).sum();
     let failed = report.stages.iter().filter(|o| !o.ok).count();
     if args.json {

@@ -7,6 +7,7 @@ pub mod page;
 
 pub use html::{num, opt};
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use ahv::description::Description;
@@ -231,6 +232,57 @@ pub struct Report {
     pub stages: Vec<Stage>,
     /// The typed results the page was built from.
     pub results: Results,
+}
+
+impl Report {
+    /// Writes `index.html` and `data/…` to folder `out`, all or nothing: the files are
+    /// written to a temporary folder beside `out`, which is renamed over `out` only once
+    /// complete, so a failed write never leaves a half-written report nor clobbers an
+    /// earlier one.
+    ///
+    /// # Errors
+    /// The file system's, with the path it failed on.
+    pub fn write(&self, out: &Path) -> std::io::Result<()> {
+        let at = |path: &Path| {
+            let path = path.display().to_string();
+            move |e: std::io::Error| std::io::Error::new(e.kind(), format!("'{path}': {e}"))
+        };
+        let parent = match out.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        std::fs::create_dir_all(&parent).map_err(at(&parent))?;
+        let folder = out
+            .file_name()
+            .map_or_else(|| "report".into(), |n| n.to_string_lossy().into_owned());
+        let build = parent.join(format!(".{folder}.tmp-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&build);
+        let written = (|| -> std::io::Result<()> {
+            for (path, bytes) in &self.files {
+                let path = build.join(path);
+                if let Some(dir) = path.parent() {
+                    std::fs::create_dir_all(dir).map_err(at(dir))?;
+                }
+                std::fs::write(&path, bytes).map_err(at(&path))?;
+            }
+            let index = build.join("index.html");
+            std::fs::write(&index, &self.page).map_err(at(&index))
+        })();
+        if let Err(e) = written {
+            let _ = std::fs::remove_dir_all(&build);
+            return Err(e);
+        }
+        // Replace `out` only now that the new report is complete.
+        if out.exists() {
+            let old = parent.join(format!(".{folder}.old-{}", std::process::id()));
+            std::fs::rename(out, &old).map_err(at(out))?;
+            std::fs::rename(&build, out).map_err(at(out))?;
+            let _ = std::fs::remove_dir_all(&old);
+        } else {
+            std::fs::rename(&build, out).map_err(at(out))?;
+        }
+        Ok(())
+    }
 }
 
 /// A failed stage's error, as text for the page.

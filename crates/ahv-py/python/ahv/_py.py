@@ -1,0 +1,141 @@
+"""The parts of the Python face that belong to Python: broadcasting, python-control and
+xarray hand-offs, pickling helpers. The native module calls into these."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def broadcast(*arrays: Any) -> tuple[list[np.ndarray], tuple[int, ...]]:
+    """Broadcasts the arguments to one shape; returns them flattened (float64,
+    contiguous) and that shape."""
+    b = np.broadcast_arrays(*[np.asarray(a, dtype=np.float64) for a in arrays])
+    shape = b[0].shape
+    return [np.ascontiguousarray(x.ravel()) for x in b], shape
+
+
+def reshape(columns: dict[str, np.ndarray], shape: tuple[int, ...]) -> dict[str, Any]:
+    """Each column back to the broadcast shape (a 0-d input gives Python floats)."""
+    out: dict[str, Any] = {}
+    for key, value in columns.items():
+        v = value.reshape(shape)
+        out[key] = v[()] if shape == () else v
+    return out
+
+
+def model(toml: str, kwargs: dict[str, Any]):
+    """Unpickles a `Model`: its vehicle from the TOML text, then the physics."""
+    from . import _ahv
+
+    return _ahv.Vehicle.from_toml(toml).model(**kwargs)
+
+
+def trim(model: Any, mach: float, altitude: float):
+    """Unpickles a `Trim` by trimming again (deterministic: the same bits)."""
+    return model.trim(mach, altitude)
+
+
+def linearize(trim: Any):
+    """Unpickles a `LinearModel` by linearizing its trim again."""
+    return trim.linearize()
+
+
+def to_control(lin: Any):
+    """`control.StateSpace` of a `LinearModel`, with its state, input and output names."""
+    try:
+        import control
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "LinearModel.to_control needs python-control: pip install control"
+        ) from e
+    return control.ss(
+        lin.A,
+        lin.B,
+        lin.C,
+        lin.D,
+        states=list(lin.states),
+        inputs=list(lin.inputs),
+        outputs=list(lin.outputs),
+        name="ahv_linear",
+    )
+
+
+def to_nlsys(model: Any, trim: Any):
+    """`control.NonlinearIOSystem` whose right-hand side is the Rust model: states are
+    the full state x, inputs u = [δe, δT], outputs the state; `trim.x`, `trim.u` is an
+    equilibrium."""
+    try:
+        import control
+    except ImportError as e:  # pragma: no cover
+        raise ImportError("Model.to_nlsys needs python-control: pip install control") from e
+
+    def updfcn(t, x, u, params):
+        return model.derivatives(np.asarray(x, dtype=np.float64), np.asarray(u, dtype=np.float64))
+
+    def outfcn(t, x, u, params):
+        return np.asarray(x, dtype=np.float64)
+
+    return control.nlsys(
+        updfcn,
+        outfcn,
+        states=list(model.states),
+        inputs=list(model.inputs),
+        outputs=list(model.states),
+        name="ahv_nonlinear",
+    )
+
+
+def simulation(
+    model: Any,
+    time: np.ndarray,
+    states: np.ndarray,
+    controls: np.ndarray,
+    evaluations: int,
+    dataset: bool,
+):
+    """The simulated trajectory as a dict of arrays, or an `xarray.Dataset` with units."""
+    names = list(model.states)
+    out: dict[str, Any] = {"time_s": time}
+    for i, n in enumerate(names):
+        out[n] = states[:, i]
+    out["elevator_rad"] = controls[:, 0]
+    out["fer"] = controls[:, 1]
+    if not dataset:
+        out["evaluations"] = evaluations
+        return out
+    try:
+        import xarray as xr
+    except ImportError as e:  # pragma: no cover
+        raise ImportError("simulate(dataset=True) needs xarray: pip install xarray") from e
+    variables = {
+        k: ("time", v, {"units": _unit(k)}) for k, v in out.items() if k != "time_s"
+    }
+    return xr.Dataset(
+        variables,
+        coords={"time": ("time", time, {"units": "s"})},
+        attrs={"evaluations": evaluations, "model": repr(model)},
+    )
+
+
+def _unit(name: str) -> str:
+    for suffix, unit in [
+        ("_m_s", "m/s"),
+        ("_rad_s", "rad/s"),
+        ("_per_s", "1/s"),
+        ("_rad", "rad"),
+        ("_m", "m"),
+    ]:
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
+def frame(rows: Any):
+    """A list of row dicts as a `pandas.DataFrame`."""
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover
+        raise ImportError("this needs pandas: pip install pandas") from e
+    return pd.DataFrame(rows)
