@@ -206,7 +206,9 @@ impl LinearModel {
         serde_json::to_string(&self.result).map_err(|e| runtime(e.to_string()))
     }
 
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         // Rebuilt by linearizing its (pickled) trim again: the same bits.
         let py = slf.py();
         let rebuild = py.import("ahv._py")?.getattr("linearize")?;
