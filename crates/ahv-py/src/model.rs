@@ -66,6 +66,89 @@ impl Model {
         })
     }
 
+    /// Integrates from `x0` for `duration` s, sampling every `dt` s. The controls are `u`
+    /// (held), or `controller(t, x) -> [δe, δT]` called once per sample and held over it
+    /// (zero-order hold). RK4 at `dt` (or `step`), or Dormand–Prince 5(4) with `adaptive`.
+    /// Returns `(time, states, controls, evaluations)`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn simulate_arrays<'py>(
+        &self,
+        py: Python<'py>,
+        x0: PyReadonlyArray1<'py, f64>,
+        u: Option<PyReadonlyArray1<'py, f64>>,
+        controller: Option<Bound<'py, PyAny>>,
+        duration: f64,
+        dt: f64,
+        adaptive: bool,
+        step: Option<f64>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Matrix<'py>, Matrix<'py>, usize)> {
+        let x0 = x0.as_slice()?.to_vec();
+        self.state(&x0)?;
+        let held = match &u {
+            Some(u) => Some(controls(u.as_slice()?)?),
+            None => None,
+        };
+        if held.is_some() == controller.is_some() {
+            return Err(PyValueError::new_err(
+                "give exactly one of u (held controls) and controller (u = f(t, x))",
+            ));
+        }
+        let method = if adaptive {
+            Method::DormandPrince {
+                rtol: 1e-8,
+                atol: 1e-8,
+            }
+        } else {
+            Method::Rk4 {
+                step: step.unwrap_or(dt),
+            }
+        };
+        let m = &self.model;
+        let (traj, us) = match (held, controller) {
+            (Some(u), _) => py
+                .detach(|| simulate_sampled(m, &x0, |_, _| Ok(u), duration, dt, method))
+                .py()?,
+            (None, Some(f)) => {
+                // The callback needs the interpreter: this one holds it.
+                let mut failure: Option<PyErr> = None;
+                let result = simulate_sampled(
+                    m,
+                    &x0,
+                    |t, x| {
+                        let call = || -> PyResult<[f64; 2]> {
+                            let xs = PyArray1::from_slice(py, x);
+                            let out = f.call1((t, xs))?;
+                            let v: Vec<f64> = out.extract()?;
+                            controls(&v)
+                        };
+                        call().map_err(|e| {
+                            failure = Some(e);
+                            ahv::Error::Unsupported {
+                                what: "a control from the Python controller",
+                            }
+                        })
+                    },
+                    duration,
+                    dt,
+                    method,
+                );
+                match (result, failure) {
+                    (_, Some(e)) => return Err(e),
+                    (r, None) => r.py()?,
+                }
+            }
+            (None, None) => unreachable!("checked above"),
+        };
+        let states: Vec<Vec<f64>> = traj.states;
+        let us: Vec<Vec<f64>> = us.iter().map(|u| u.to_vec()).collect();
+        Ok((
+            PyArray1::from_vec(py, traj.time),
+            PyArray2::from_vec2(py, &states).map_err(|e| runtime(e.to_string()))?,
+            PyArray2::from_vec2(py, &us).map_err(|e| runtime(e.to_string()))?,
+            traj.evaluations,
+        ))
+    }
+
     fn state(&self, x: &[f64]) -> PyResult<()> {
         let n = self.model.states();
         if x.len() != n {
@@ -194,7 +277,7 @@ impl Model {
         loads(py, &o)
     }
 
-    /// Simulates from `x0` (see `simulate_arrays`): a dict of arrays keyed by state name
+    /// Simulates from `x0` : a dict of arrays keyed by state name
     /// with `time_s`, `elevator_rad`, `fer` and `evaluations`, or with `dataset=True` an
     /// `xarray.Dataset` with units.
     #[pyo3(signature = (x0, u=None, controller=None, duration=10.0, dt=0.01, adaptive=false, step=None, dataset=false))]
@@ -252,90 +335,6 @@ impl Model {
     /// The linear model at `trim`: A, B, C, D with names, poles, zeros, participation.
     fn linearize(slf: &Bound<'_, Self>, trim: &Trim) -> PyResult<LinearModel> {
         LinearModel::at(slf, trim)
-    }
-
-    /// Integrates from `x0` for `duration` s, sampling every `dt` s. The controls are `u`
-    /// (held), or `controller(t, x) -> [δe, δT]` called once per sample and held over it
-    /// (zero-order hold). RK4 at `dt` (or `step`), or Dormand–Prince 5(4) with `adaptive`.
-    /// Returns `(time, states, controls, evaluations)`.
-    #[pyo3(signature = (x0, u=None, controller=None, duration=10.0, dt=0.01, adaptive=false, step=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn simulate_arrays<'py>(
-        &self,
-        py: Python<'py>,
-        x0: PyReadonlyArray1<'py, f64>,
-        u: Option<PyReadonlyArray1<'py, f64>>,
-        controller: Option<Bound<'py, PyAny>>,
-        duration: f64,
-        dt: f64,
-        adaptive: bool,
-        step: Option<f64>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Matrix<'py>, Matrix<'py>, usize)> {
-        let x0 = x0.as_slice()?.to_vec();
-        self.state(&x0)?;
-        let held = match &u {
-            Some(u) => Some(controls(u.as_slice()?)?),
-            None => None,
-        };
-        if held.is_some() == controller.is_some() {
-            return Err(PyValueError::new_err(
-                "give exactly one of u (held controls) and controller (u = f(t, x))",
-            ));
-        }
-        let method = if adaptive {
-            Method::DormandPrince {
-                rtol: 1e-8,
-                atol: 1e-8,
-            }
-        } else {
-            Method::Rk4 {
-                step: step.unwrap_or(dt),
-            }
-        };
-        let m = &self.model;
-        let (traj, us) = match (held, controller) {
-            (Some(u), _) => py
-                .detach(|| simulate_sampled(m, &x0, |_, _| Ok(u), duration, dt, method))
-                .py()?,
-            (None, Some(f)) => {
-                // The callback needs the interpreter: this one holds it.
-                let mut failure: Option<PyErr> = None;
-                let result = simulate_sampled(
-                    m,
-                    &x0,
-                    |t, x| {
-                        let call = || -> PyResult<[f64; 2]> {
-                            let xs = PyArray1::from_slice(py, x);
-                            let out = f.call1((t, xs))?;
-                            let v: Vec<f64> = out.extract()?;
-                            controls(&v)
-                        };
-                        call().map_err(|e| {
-                            failure = Some(e);
-                            ahv::Error::Unsupported {
-                                what: "a control from the Python controller",
-                            }
-                        })
-                    },
-                    duration,
-                    dt,
-                    method,
-                );
-                match (result, failure) {
-                    (_, Some(e)) => return Err(e),
-                    (r, None) => r.py()?,
-                }
-            }
-            (None, None) => unreachable!("checked above"),
-        };
-        let states: Vec<Vec<f64>> = traj.states;
-        let us: Vec<Vec<f64>> = us.iter().map(|u| u.to_vec()).collect();
-        Ok((
-            PyArray1::from_vec(py, traj.time),
-            PyArray2::from_vec2(py, &states).map_err(|e| runtime(e.to_string()))?,
-            PyArray2::from_vec2(py, &us).map_err(|e| runtime(e.to_string()))?,
-            traj.evaluations,
-        ))
     }
 
     fn __reduce__<'py>(

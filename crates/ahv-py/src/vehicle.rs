@@ -7,6 +7,7 @@ use ahv::study::engine::EngineRequest;
 use ahv::study::linear::{PoleZeroRequest, Swept};
 use ahv::study::structure::ModesRequest;
 use ahv::study::trim::TrimMapRequest;
+use ahv::vehicle::Options;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -34,6 +35,191 @@ impl Vehicle {
             toml: text.to_string(),
         })
     }
+}
+
+impl Vehicle {
+    /// Aerodynamic coefficients at scattered conditions (1-D arrays of equal length; the
+    /// Python `aero` broadcasts): columns `CL, CD, Cm, CA, CN, CD_inviscid, CD_viscous,
+    /// lift_to_drag, detached_panels` (and `mean_wall_temperature_K` when viscous).
+    fn aero_points<'py>(
+        &self,
+        py: Python<'py>,
+        mach: PyReadonlyArray1<'py, f64>,
+        alpha: PyReadonlyArray1<'py, f64>,
+        elevator: PyReadonlyArray1<'py, f64>,
+        altitude: f64,
+        viscous: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (m, a, e) = (mach.as_slice()?, alpha.as_slice()?, elevator.as_slice()?);
+        if a.len() != m.len() || e.len() != m.len() {
+            return Err(PyValueError::new_err(format!(
+                "mach, alpha and elevator must have one length: {}, {}, {}",
+                m.len(),
+                a.len(),
+                e.len()
+            )));
+        }
+        let request = AeroSweepRequest {
+            machs: vec![],
+            altitude,
+            alphas: vec![],
+            elevators: vec![],
+            viscous,
+            wall: None,
+        };
+        let d = &self.description;
+        let rows = py.detach(|| {
+            install(|| -> ahv::Result<_> {
+                let body = AeroBody::vehicle(d)?;
+                let sound = ahv::atmosphere::us76(altitude)?.speed_of_sound;
+                let conditions: Vec<FlowCondition<f64>> = (0..m.len())
+                    .map(|i| {
+                        let mut c = FlowCondition::new(m[i], a[i], e[i]);
+                        c.speed = m[i] * sound;
+                        c
+                    })
+                    .collect();
+                request.run_at(&body, &conditions)
+            })
+        });
+        let rows = rows.py()?;
+        let out = PyDict::new(py);
+        let column =
+            |f: fn(&ahv::study::aero::AeroRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+        out.set_item("CL", PyArray1::from_vec(py, column(|r| r.cl)))?;
+        out.set_item("CD", PyArray1::from_vec(py, column(|r| r.cd)))?;
+        out.set_item("Cm", PyArray1::from_vec(py, column(|r| r.cm)))?;
+        out.set_item("CA", PyArray1::from_vec(py, column(|r| r.ca)))?;
+        out.set_item("CN", PyArray1::from_vec(py, column(|r| r.cn)))?;
+        out.set_item(
+            "CD_inviscid",
+            PyArray1::from_vec(py, column(|r| r.cd_inviscid)),
+        )?;
+        out.set_item(
+            "CD_viscous",
+            PyArray1::from_vec(py, column(|r| r.cd_viscous)),
+        )?;
+        out.set_item(
+            "lift_to_drag",
+            PyArray1::from_vec(py, column(|r| r.lift_to_drag)),
+        )?;
+        let detached: Vec<u64> = rows.iter().map(|r| r.detached_panels as u64).collect();
+        out.set_item("detached_panels", PyArray1::from_vec(py, detached))?;
+        if viscous {
+            let wall = column(|r| r.mean_wall_temperature.unwrap_or(f64::NAN));
+            out.set_item("mean_wall_temperature_K", PyArray1::from_vec(py, wall))?;
+        }
+        Ok(out)
+    }
+    /// The engine at one condition as JSON text (`ahv engine --json`).
+    fn engine_json(
+        &self,
+        py: Python<'_>,
+        mach: f64,
+        altitude: f64,
+        alpha: f64,
+        fer: f64,
+        eta: f64,
+    ) -> PyResult<String> {
+        let r = EngineRequest {
+            mach,
+            altitude,
+            alpha,
+            fer,
+            eta,
+        };
+        let d = &self.description;
+        json(&py.detach(|| r.run(d)).py()?)
+    }
+    /// The beam's modes at a structural temperature (K) as JSON text (`ahv structure
+    /// --json`).
+    fn structure_json(&self, py: Python<'_>, temperature: f64, modes: usize) -> PyResult<String> {
+        let r = ModesRequest { temperature, modes };
+        let d = &self.description;
+        json(&py.detach(|| r.run(d)).py()?)
+    }
+    /// Trims over every (altitude, Mach) pair, with the envelope, as JSON text (`ahv
+    /// trim-map --json`).
+    fn trim_map_json(
+        &self,
+        py: Python<'_>,
+        machs: Vec<f64>,
+        altitudes: Vec<f64>,
+        viscous: bool,
+        structure_temperature: f64,
+    ) -> PyResult<String> {
+        let r = TrimMapRequest {
+            machs,
+            altitudes,
+            physics: physics(1, viscous, structure_temperature, false, false, None, true),
+        };
+        let d = &self.description;
+        let map = py.detach(|| install(|| r.run(d))).py()?;
+        json(&serde_json::json!({ "cells": map.cells, "envelope": map.envelope() }))
+    }
+    /// Poles and zeros over an altitude sweep at one Mach (`swept="altitude"`) or a Mach
+    /// sweep at one altitude (`swept="mach"`), as JSON text (`ahv pole-zero --json`).
+    #[allow(clippy::too_many_arguments)]
+    fn pole_zero_json(
+        &self,
+        py: Python<'_>,
+        swept: &str,
+        mach: f64,
+        altitude: f64,
+        values: Vec<f64>,
+        modes: usize,
+        viscous: bool,
+    ) -> PyResult<String> {
+        let swept = match swept {
+            "altitude" => Swept::Altitude,
+            "mach" => Swept::Mach,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "swept = {other:?}: must be \"altitude\" or \"mach\""
+                )));
+            }
+        };
+        let r = PoleZeroRequest {
+            swept,
+            mach,
+            altitude,
+            values,
+            physics: physics(modes, viscous, 310.15, false, false, None, true),
+        };
+        let d = &self.description;
+        json(&py.detach(|| install(|| r.run(d))).py()?)
+    }
+}
+
+/// The database rows as numpy columns named `prefix` + column.
+fn columns<'py>(
+    py: Python<'py>,
+    out: &Bound<'py, PyDict>,
+    prefix: &str,
+    rows: &[ahv::database::Row],
+) -> PyResult<()> {
+    type Column = (&'static str, fn(&ahv::database::Row) -> f64);
+    let numbers: [Column; 12] = [
+        ("alpha_rad", |r| r.point.alpha),
+        ("mach", |r| r.point.mach),
+        ("elevator_rad", |r| r.point.elevator),
+        ("fer", |r| r.point.fer),
+        ("eta", |r| r.point.eta),
+        ("eta_dot_per_s", |r| r.point.eta_dot),
+        ("CL", |r| r.cl),
+        ("CD", |r| r.cd),
+        ("Cm", |r| r.cm),
+        ("CT", |r| r.ct.unwrap_or(f64::NAN)),
+        ("CN", |r| r.cn),
+        ("viscous_share", |r| r.viscous_share),
+    ];
+    for (name, f) in numbers {
+        let v: Vec<f64> = rows.iter().map(f).collect();
+        out.set_item(format!("{prefix}{name}"), PyArray1::from_vec(py, v))?;
+    }
+    let status: Vec<&str> = rows.iter().map(|r| r.status.name()).collect();
+    out.set_item(format!("{prefix}status"), status)?;
+    Ok(())
 }
 
 fn read(path: &std::path::Path) -> PyResult<String> {
@@ -195,11 +381,6 @@ impl Vehicle {
         self.description.fingerprint()
     }
 
-    /// The description as JSON text (`Vehicle.description` parses it).
-    fn description_json(&self) -> PyResult<String> {
-        json(&self.description)
-    }
-
     /// The surface mesh: vertices (n × 3, m), triangles (m × 3, vertex indices) and each
     /// triangle's component name.
     fn mesh<'py>(&self, py: Python<'py>) -> PyResult<MeshArrays<'py>> {
@@ -241,165 +422,56 @@ impl Vehicle {
         Model::new(py, slf.clone().unbind(), p)
     }
 
-    /// Aerodynamic coefficients at scattered conditions (1-D arrays of equal length; the
-    /// Python `aero` broadcasts): columns `CL, CD, Cm, CA, CN, CD_inviscid, CD_viscous,
-    /// lift_to_drag, detached_panels` (and `mean_wall_temperature_K` when viscous).
-    #[pyo3(signature = (mach, alpha, elevator, altitude=25_000.0, viscous=true))]
-    fn aero_points<'py>(
+    /// The coefficient database (`ahv database`): `grid="table3"` (the paper's Table 3) or
+    /// `"trim"` (`levels` values per axis around the trim at `mach`), at `altitude` (m),
+    /// with `holdout` random held-out points. A dict of columns — `alpha_rad`, `mach`,
+    /// `elevator_rad`, `fer`, `eta`, `eta_dot_per_s`, `CL`, `CD`, `Cm`, `CT` (NaN where the
+    /// engine fails), `CN`, `viscous_share`, `status` — for the grid and for the held-out
+    /// points (`holdout_` prefix), or a pandas DataFrame of the grid with `frame=True`.
+    #[pyo3(signature = (grid="table3", mach=8.0, levels=3, altitude=25_000.0, holdout=0, seed=1, viscous=true, structure_temperature=310.15, frame=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn database<'py>(
         &self,
         py: Python<'py>,
-        mach: PyReadonlyArray1<'py, f64>,
-        alpha: PyReadonlyArray1<'py, f64>,
-        elevator: PyReadonlyArray1<'py, f64>,
-        altitude: f64,
-        viscous: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let (m, a, e) = (mach.as_slice()?, alpha.as_slice()?, elevator.as_slice()?);
-        if a.len() != m.len() || e.len() != m.len() {
-            return Err(PyValueError::new_err(format!(
-                "mach, alpha and elevator must have one length: {}, {}, {}",
-                m.len(),
-                a.len(),
-                e.len()
-            )));
-        }
-        let request = AeroSweepRequest {
-            machs: vec![],
-            altitude,
-            alphas: vec![],
-            elevators: vec![],
-            viscous,
-            wall: None,
-        };
-        let d = &self.description;
-        let rows = py.detach(|| {
-            install(|| -> ahv::Result<_> {
-                let body = AeroBody::vehicle(d)?;
-                let sound = ahv::atmosphere::us76(altitude)?.speed_of_sound;
-                let conditions: Vec<FlowCondition<f64>> = (0..m.len())
-                    .map(|i| {
-                        let mut c = FlowCondition::new(m[i], a[i], e[i]);
-                        c.speed = m[i] * sound;
-                        c
-                    })
-                    .collect();
-                request.run_at(&body, &conditions)
-            })
-        });
-        let rows = rows.py()?;
-        let out = PyDict::new(py);
-        let column =
-            |f: fn(&ahv::study::aero::AeroRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
-        out.set_item("CL", PyArray1::from_vec(py, column(|r| r.cl)))?;
-        out.set_item("CD", PyArray1::from_vec(py, column(|r| r.cd)))?;
-        out.set_item("Cm", PyArray1::from_vec(py, column(|r| r.cm)))?;
-        out.set_item("CA", PyArray1::from_vec(py, column(|r| r.ca)))?;
-        out.set_item("CN", PyArray1::from_vec(py, column(|r| r.cn)))?;
-        out.set_item(
-            "CD_inviscid",
-            PyArray1::from_vec(py, column(|r| r.cd_inviscid)),
-        )?;
-        out.set_item(
-            "CD_viscous",
-            PyArray1::from_vec(py, column(|r| r.cd_viscous)),
-        )?;
-        out.set_item(
-            "lift_to_drag",
-            PyArray1::from_vec(py, column(|r| r.lift_to_drag)),
-        )?;
-        let detached: Vec<u64> = rows.iter().map(|r| r.detached_panels as u64).collect();
-        out.set_item("detached_panels", PyArray1::from_vec(py, detached))?;
-        if viscous {
-            let wall = column(|r| r.mean_wall_temperature.unwrap_or(f64::NAN));
-            out.set_item("mean_wall_temperature_K", PyArray1::from_vec(py, wall))?;
-        }
-        Ok(out)
-    }
-
-    /// The engine at one condition as JSON text (`ahv engine --json`).
-    #[pyo3(signature = (mach, altitude, alpha, fer, eta=0.0))]
-    fn engine_json(
-        &self,
-        py: Python<'_>,
+        grid: &str,
         mach: f64,
+        levels: usize,
         altitude: f64,
-        alpha: f64,
-        fer: f64,
-        eta: f64,
-    ) -> PyResult<String> {
-        let r = EngineRequest {
-            mach,
-            altitude,
-            alpha,
-            fer,
-            eta,
-        };
-        let d = &self.description;
-        json(&py.detach(|| r.run(d)).py()?)
-    }
-
-    /// The beam's modes at a structural temperature (K) as JSON text (`ahv structure
-    /// --json`).
-    #[pyo3(signature = (temperature=310.15, modes=4))]
-    fn structure_json(&self, py: Python<'_>, temperature: f64, modes: usize) -> PyResult<String> {
-        let r = ModesRequest { temperature, modes };
-        let d = &self.description;
-        json(&py.detach(|| r.run(d)).py()?)
-    }
-
-    /// Trims over every (altitude, Mach) pair, with the envelope, as JSON text (`ahv
-    /// trim-map --json`).
-    #[pyo3(signature = (machs, altitudes, viscous=true, structure_temperature=310.15))]
-    fn trim_map_json(
-        &self,
-        py: Python<'_>,
-        machs: Vec<f64>,
-        altitudes: Vec<f64>,
+        holdout: usize,
+        seed: u64,
         viscous: bool,
         structure_temperature: f64,
-    ) -> PyResult<String> {
-        let r = TrimMapRequest {
-            machs,
-            altitudes,
-            physics: physics(1, viscous, structure_temperature, false, false, None, true),
-        };
-        let d = &self.description;
-        let map = py.detach(|| install(|| r.run(d))).py()?;
-        json(&serde_json::json!({ "cells": map.cells, "envelope": map.envelope() }))
-    }
-
-    /// Poles and zeros over an altitude sweep at one Mach (`swept="altitude"`) or a Mach
-    /// sweep at one altitude (`swept="mach"`), as JSON text (`ahv pole-zero --json`).
-    #[pyo3(signature = (swept, mach, altitude, values, modes=1, viscous=true))]
-    #[allow(clippy::too_many_arguments)]
-    fn pole_zero_json(
-        &self,
-        py: Python<'_>,
-        swept: &str,
-        mach: f64,
-        altitude: f64,
-        values: Vec<f64>,
-        modes: usize,
-        viscous: bool,
-    ) -> PyResult<String> {
-        let swept = match swept {
-            "altitude" => Swept::Altitude,
-            "mach" => Swept::Mach,
+        frame: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        use ahv::study::database::{DatabaseRequest, GridChoice};
+        let grid = match grid {
+            "table3" => GridChoice::Table3,
+            "trim" => GridChoice::AroundTrim { mach, levels },
             other => {
                 return Err(PyValueError::new_err(format!(
-                    "swept = {other:?}: must be \"altitude\" or \"mach\""
+                    "grid = {other:?}: must be \"table3\" or \"trim\""
                 )));
             }
         };
-        let r = PoleZeroRequest {
-            swept,
-            mach,
+        let r = DatabaseRequest {
+            grid,
             altitude,
-            values,
-            physics: physics(modes, viscous, 310.15, false, false, None, true),
+            holdout,
+            seed,
+            options: Options::default()
+                .with_viscous(viscous)
+                .with_structure_temperature(structure_temperature),
         };
         let d = &self.description;
-        json(&py.detach(|| install(|| r.run(d))).py()?)
+        let db = py.detach(|| install(|| r.run(d, &()))).py()?;
+        let out = PyDict::new(py);
+        columns(py, &out, "", &db.rows)?;
+        if !frame {
+            columns(py, &out, "holdout_", &db.holdout)?;
+            out.set_item("vehicle_sha256", &db.vehicle_sha256)?;
+            return Ok(out.into_any());
+        }
+        py.import("ahv._py")?.getattr("frame")?.call1((out,))
     }
 
     /// Writes the paper's whole study as an HTML report to directory `out` (`ahv report`);
