@@ -1,5 +1,7 @@
 //! `ahv.Vehicle`: a vehicle description, immutable, picklable from its TOML text.
 
+use std::sync::OnceLock;
+
 use ahv::aero::FlowCondition;
 use ahv::description::{DEFAULT_TOML, Description};
 use ahv::study::aero::{AeroBody, AeroSweepRequest};
@@ -26,6 +28,8 @@ pub struct Vehicle {
     pub(crate) description: Description,
     /// The text it was read from: what pickling and `to_toml` give back.
     pub(crate) toml: String,
+    /// The panel model, built at the first `aero` call and kept (tens of ms to build).
+    body: OnceLock<AeroBody>,
 }
 
 impl Vehicle {
@@ -33,6 +37,7 @@ impl Vehicle {
         Ok(Vehicle {
             description: Description::from_toml(text).py()?,
             toml: text.to_string(),
+            body: OnceLock::new(),
         })
     }
 }
@@ -68,9 +73,16 @@ impl Vehicle {
             wall: None,
         };
         let d = &self.description;
+        let cache = &self.body;
         let rows = py.detach(|| {
             install(|| -> ahv::Result<_> {
-                let body = AeroBody::vehicle(d)?;
+                let body = match cache.get() {
+                    Some(b) => b,
+                    None => {
+                        let b = AeroBody::vehicle(d)?;
+                        cache.get_or_init(|| b)
+                    }
+                };
                 let sound = ahv::atmosphere::us76(altitude)?.speed_of_sound;
                 let conditions: Vec<FlowCondition<f64>> = (0..m.len())
                     .map(|i| {
@@ -79,7 +91,7 @@ impl Vehicle {
                         c
                     })
                     .collect();
-                request.run_at(&body, &conditions)
+                request.run_at(body, &conditions)
             })
         });
         let rows = rows.py()?;

@@ -116,6 +116,32 @@ fn aero(c: &mut Criterion) {
         format!("1000-condition sweep, {} panels", m.panels()),
         |b| b.iter(|| m.sweep(black_box(&sweep))),
     );
+    // The Python package's `Vehicle.aero` over 10⁴ scattered conditions is this call (its
+    // benchmark, crates/ahv-py/bench/aero_overhead.py, times the same conditions).
+    let body = ahv::study::aero::AeroBody::vehicle(&d).expect("the default vehicle is valid");
+    let request = ahv::study::aero::AeroSweepRequest {
+        machs: vec![],
+        altitude: 25_000.0,
+        alphas: vec![],
+        elevators: vec![],
+        viscous: false,
+        wall: None,
+    };
+    let sound = air.speed_of_sound;
+    let scattered: Vec<_> = (0..10_000)
+        .map(|i| {
+            let mach = 6.0 + 6.0 * (i % 100) as f64 / 99.0;
+            let alpha = (-5.0 + 15.0 * (i / 100) as f64 / 99.0).to_radians();
+            let mut c = FlowCondition::new(mach, alpha, 0.0);
+            c.speed = mach * sound;
+            c
+        })
+        .collect();
+    group.throughput(Throughput::Elements(scattered.len() as u64));
+    group.bench_function(
+        "study: 10^4 scattered conditions, inviscid (Python's aero)",
+        |b| b.iter(|| request.run_at(&body, black_box(&scattered))),
+    );
     group.finish();
 }
 
