@@ -440,7 +440,7 @@ impl Vehicle {
     /// `elevator_rad`, `fer`, `eta`, `eta_dot_per_s`, `CL`, `CD`, `Cm`, `CT` (NaN where the
     /// engine fails), `CN`, `viscous_share`, `status` — for the grid and for the held-out
     /// points (`holdout_` prefix), or a pandas DataFrame of the grid with `frame=True`.
-    #[pyo3(signature = (grid="table3", mach=8.0, levels=3, altitude=25_000.0, holdout=0, seed=1, viscous=true, structure_temperature=310.15, frame=false))]
+    #[pyo3(signature = (grid="table3", mach=8.0, levels=5, altitude=25_000.0, holdout=1000, seed=1, viscous=true, structure_temperature=310.15, frame=false))]
     #[allow(clippy::too_many_arguments)]
     fn database<'py>(
         &self,

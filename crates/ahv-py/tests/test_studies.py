@@ -1,0 +1,76 @@
+"""The study calls: database rows equal to the CLI's file, trim map and envelope, pole-zero
+sweep, a simulation as arrays (and as an xarray Dataset), the report written whole."""
+
+import csv
+import io
+import math
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import cli_path
+
+
+def test_database_rows_equal_the_clis_csv(vehicle, tmp_path):
+    path = cli_path()
+    if path is None:
+        pytest.skip("no `ahv` binary")
+    out = tmp_path / "db.csv"
+    subprocess.run(
+        [path, "database", "--grid", "trim", "--levels", "2", "--holdout", "0", "--out", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    ours = vehicle.database(grid="trim", levels=2, holdout=0)
+    assert len(ours["CL"]) == len(rows) == 2**6
+    for k, r in enumerate(rows):
+        # The CSV prints shortest-round-trip numbers; angles in degrees there.
+        assert math.degrees(ours["alpha_rad"][k]) == float(r["alpha_deg"])
+        assert ours["CL"][k] == float(r["cl"]) and ours["CD"][k] == float(r["cd"])
+        assert ours["Cm"][k] == float(r["cm"]) and ours["CN"][k] == float(r["cn"])
+        ct = float(r["ct"]) if r["ct"] else math.nan
+        assert ours["CT"][k] == ct or (math.isnan(ct) and math.isnan(ours["CT"][k]))
+        assert ours["status"][k] == r["status"]
+
+
+def test_trim_map_has_cells_and_an_envelope(vehicle):
+    out = vehicle.trim_map([7.0, 8.0], [25_000.0], viscous=False)
+    assert len(out["cells"]) == 2 and "envelope" in out
+    assert all(c["alpha_deg"] is not None for c in out["cells"])
+
+
+def test_pole_zero_sweep(vehicle):
+    out = vehicle.pole_zero("altitude", 8.0, 25_000.0, [24_000.0, 26_000.0], viscous=False)
+    assert out["swept"] == "altitude" and not out["skipped"]
+    assert {r["altitude_m"] for r in out["rows"]} == {24_000.0, 26_000.0}
+    poles = [r for r in out["rows"] if r["kind"] == "pole" and r["altitude_m"] == 24_000.0]
+    assert len(poles) == 7 and any(r["re"] > 0 for r in poles)
+    with pytest.raises(ValueError):
+        vehicle.pole_zero("speed", 8.0, 25_000.0, [1.0])
+
+
+def test_simulation_from_trim_stays_there(model, design):
+    sim = model.simulate(design.x, u=design.u, duration=0.5, dt=0.05)
+    assert sim["time_s"].shape == (11,)
+    assert np.abs(sim["alpha_rad"] - design.alpha).max() < 1e-6
+    np.testing.assert_array_equal(sim["elevator_rad"], design.elevator)
+
+
+def test_simulation_as_a_dataset(model, design):
+    xr = pytest.importorskip("xarray")
+    ds = model.simulate(design.x, u=design.u, duration=0.2, dt=0.05, dataset=True)
+    assert isinstance(ds, xr.Dataset)
+    assert ds["V_m_s"].attrs["units"] == "m/s" and ds["alpha_rad"].attrs["units"] == "rad"
+    assert ds.sizes["time"] == 5
+
+
+def test_the_report_is_written_whole(vehicle, tmp_path):
+    out = tmp_path / "report"
+    page = pathlib.Path(vehicle.report(out, quick=True))
+    assert page == out / "index.html" and page.stat().st_size > 100_000
+    assert (out / "data" / "db.csv").is_file()
+    # No temporary folder is left beside it.
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
