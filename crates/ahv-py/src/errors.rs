@@ -153,3 +153,23 @@ impl<T> IntoPy<T> for ahv::Result<T> {
         self.map_err(to_py)
     }
 }
+
+/// An integer argument within `[lo, hi]` as `usize`: a negative or oversized value gives a
+/// `ValueError` naming the argument and the range (not an `OverflowError`).
+pub fn count(name: &str, value: i64, lo: u64, hi: u64) -> PyResult<usize> {
+    let v = i128::from(value);
+    if v < i128::from(lo) || v > i128::from(hi) {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "{name} = {value} is outside the valid range: must be an integer in [{lo}, {hi}]"
+        )));
+    }
+    Ok(value as usize)
+}
+
+/// An I/O failure on `path` as `ahv.FileError`.
+pub fn file_error(path: &std::path::Path, e: &std::io::Error) -> PyErr {
+    to_py(ahv::Error::File {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}

@@ -31,16 +31,15 @@ fn array<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyArray
 /// The index of `name` in `names`: the full name (`gamma_rad`), the name before its unit
 /// (`gamma`), or the index.
 fn pick(what: &str, names: &[&str], key: &Bound<'_, PyAny>) -> PyResult<usize> {
-    if let Ok(i) = key.extract::<usize>() {
+    if key.is_instance_of::<pyo3::types::PyBool>() {
+        // A bool is an int to Python; as a channel it is a mistake.
+    } else if let Ok(i) = key.extract::<usize>() {
         if i < names.len() {
             return Ok(i);
         }
     } else if let Ok(s) = key.extract::<String>() {
         let short = |n: &str| n.split('_').next().unwrap_or(n).to_string();
-        if let Some(i) = names
-            .iter()
-            .position(|n| *n == s || short(n) == s || (s == "eta" && n.starts_with("eta")))
-        {
+        if let Some(i) = names.iter().position(|n| *n == s || short(n) == s) {
             return Ok(i);
         }
     }
@@ -53,9 +52,11 @@ impl LinearModel {
     pub fn at(model: &Bound<'_, Model>, trim: &Trim) -> PyResult<LinearModel> {
         let py = model.py();
         let m = model.get();
-        if !trim.model.is(model) && trim.model.get().physics != m.physics {
+        let theirs = trim.model.get();
+        let same_vehicle = theirs.vehicle.get().description == m.vehicle.get().description;
+        if !trim.model.is(model) && (theirs.physics != m.physics || !same_vehicle) {
             return Err(PyValueError::new_err(
-                "the trim was found on a model with other physics: trim this model",
+                "the trim was found on another vehicle or with other physics: trim this model",
             ));
         }
         let t = trim.trim.clone();

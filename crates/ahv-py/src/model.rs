@@ -7,7 +7,7 @@ use ahv::model::Gravity;
 use ahv::model::Model as _;
 use ahv::study::{AnyModel, Physics};
 use ahv::vehicle::Options;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -15,6 +15,15 @@ use pyo3::types::{PyDict, PyTuple};
 use crate::errors::{IntoPy, runtime};
 use crate::linear::LinearModel;
 use crate::vehicle::Vehicle;
+
+/// A 1-D array-like argument (list, tuple, any numeric dtype), converted to float64.
+pub type Vector<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
+
+/// The values of `v`, copied (the analyses run without the GIL: the caller's array must
+/// not be read while Python may write it).
+fn values(v: &Vector<'_>) -> Vec<f64> {
+    v.as_array().to_vec()
+}
 
 /// A 2-D float array handed to Python.
 pub type Matrix<'py> = Bound<'py, PyArray2<f64>>;
@@ -50,17 +59,25 @@ pub fn physics(
 #[pyclass(frozen, module = "ahv._ahv")]
 pub struct Model {
     pub(crate) vehicle: Py<Vehicle>,
+    /// The `fit` argument it was made with (pickled with it), for a fitted model.
+    pub(crate) fit: Option<Py<PyAny>>,
     pub(crate) physics: Physics,
     pub(crate) model: AnyModel,
 }
 
 impl Model {
-    pub fn new(py: Python<'_>, vehicle: Py<Vehicle>, physics: Physics) -> PyResult<Model> {
+    pub fn new(
+        py: Python<'_>,
+        vehicle: Py<Vehicle>,
+        physics: Physics,
+        fit: Option<Py<PyAny>>,
+    ) -> PyResult<Model> {
         let d = vehicle.get().description.clone();
         let p = physics.clone();
         let model = py.detach(|| AnyModel::new(&d, &p)).py()?;
         Ok(Model {
             vehicle,
+            fit,
             physics,
             model,
         })
@@ -74,23 +91,28 @@ impl Model {
     pub(crate) fn simulate_arrays<'py>(
         &self,
         py: Python<'py>,
-        x0: PyReadonlyArray1<'py, f64>,
-        u: Option<PyReadonlyArray1<'py, f64>>,
+        x0: Vector<'py>,
+        u: Option<Vector<'py>>,
         controller: Option<Bound<'py, PyAny>>,
         duration: f64,
         dt: f64,
         adaptive: bool,
         step: Option<f64>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Matrix<'py>, Matrix<'py>, usize)> {
-        let x0 = x0.as_slice()?.to_vec();
+        let x0 = values(&x0);
         self.state(&x0)?;
         let held = match &u {
-            Some(u) => Some(controls(u.as_slice()?)?),
+            Some(u) => Some(controls(&values(u))?),
             None => None,
         };
         if held.is_some() == controller.is_some() {
             return Err(PyValueError::new_err(
                 "give exactly one of u (held controls) and controller (u = f(t, x))",
+            ));
+        }
+        if adaptive && step.is_some() {
+            return Err(PyValueError::new_err(
+                "step is the fixed RK4 step: give it without adaptive (Dormand–Prince chooses its own)",
             ));
         }
         let method = if adaptive {
@@ -237,10 +259,11 @@ impl Model {
     fn derivatives<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-        u: PyReadonlyArray1<'py, f64>,
+        x: Vector<'py>,
+        u: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (x, u) = (x.as_slice()?, controls(u.as_slice()?)?);
+        let (x, u) = (values(&x), controls(&values(&u))?);
+        let x = x.as_slice();
         self.state(x)?;
         let m = &self.model;
         let dx = py.detach(|| m.derivatives_f64(x, &u)).py()?;
@@ -252,10 +275,11 @@ impl Model {
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-        u: PyReadonlyArray1<'py, f64>,
+        x: Vector<'py>,
+        u: Vector<'py>,
     ) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
-        let (x, u) = (x.as_slice()?, controls(u.as_slice()?)?);
+        let (x, u) = (values(&x), controls(&values(&u))?);
+        let x = x.as_slice();
         self.state(x)?;
         let m = &self.model;
         let (a, b) = py.detach(|| ahv::linalg::model_jacobian(m, x, &u)).py()?;
@@ -267,10 +291,11 @@ impl Model {
     fn outputs<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-        u: PyReadonlyArray1<'py, f64>,
+        x: Vector<'py>,
+        u: Vector<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (x, u) = (x.as_slice()?, controls(u.as_slice()?)?);
+        let (x, u) = (values(&x), controls(&values(&u))?);
+        let x = x.as_slice();
         self.state(x)?;
         let m = &self.model;
         let o = py.detach(|| m.outputs(x, &u)).py()?;
@@ -284,8 +309,8 @@ impl Model {
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         slf: &Bound<'py, Self>,
-        x0: PyReadonlyArray1<'py, f64>,
-        u: Option<PyReadonlyArray1<'py, f64>>,
+        x0: Vector<'py>,
+        u: Option<Vector<'py>>,
         controller: Option<Bound<'py, PyAny>>,
         duration: f64,
         dt: f64,
@@ -351,6 +376,9 @@ impl Model {
         kwargs.set_item("deflection_incidence", o.deflection_incidence)?;
         kwargs.set_item("first_mode_hz", this.physics.first_mode_hz)?;
         kwargs.set_item("engine_limits", this.physics.engine_limits)?;
+        if let Some(f) = &this.fit {
+            kwargs.set_item("fit", f.clone_ref(py))?;
+        }
         let rebuild = py.import("ahv._py")?.getattr("model")?;
         let args = PyTuple::new(
             py,
@@ -369,8 +397,12 @@ impl Model {
 
     fn __repr__(&self) -> String {
         let o = self.physics.options;
+        let source = match &self.physics.source {
+            ahv::study::Source::Fitted { name, .. } => format!("fitted {name:?}, "),
+            _ => String::new(),
+        };
         format!(
-            "Model(modes={}, viscous={}, structure_temperature={} K)",
+            "Model({source}modes={}, viscous={}, structure_temperature={} K)",
             o.modes,
             if o.viscous { "True" } else { "False" },
             o.structure_temperature
@@ -418,12 +450,10 @@ impl Trim {
     fn eta<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, &self.trim.eta)
     }
-    /// The trimmed state x (V, α, Q, θ, h, η…, η̇…).
+    /// The trimmed state x (V, α, Q, θ, h, η…, η̇…); a copy, as every array returned.
     #[getter]
     fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let a = PyArray1::from_slice(py, &self.trim.state);
-        a.readwrite().make_nonwriteable();
-        a
+        PyArray1::from_slice(py, &self.trim.state)
     }
     /// The trimmed controls u = [δe (rad), δT].
     #[getter]

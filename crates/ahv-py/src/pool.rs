@@ -21,12 +21,8 @@ pub fn install<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 /// Bounds the threads every later analysis uses to `n` (1–1024); `0` returns to one per
 /// core.
 #[pyfunction]
-pub fn set_num_threads(n: usize) -> PyResult<()> {
-    if n > 1024 {
-        return Err(PyValueError::new_err(format!(
-            "number of threads = {n} is outside the valid range: must be in [0, 1024]"
-        )));
-    }
+pub fn set_num_threads(n: i64) -> PyResult<()> {
+    let n = crate::errors::count("number of threads", n, 0, 1024)?;
     let pool = if n == 0 {
         None
     } else {

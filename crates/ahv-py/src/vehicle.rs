@@ -15,7 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::errors::{IntoPy, runtime};
+use crate::errors::{IntoPy, count, file_error, runtime};
 use crate::model::{Matrix, Model, physics};
 use crate::pool::install;
 
@@ -34,8 +34,12 @@ pub struct Vehicle {
 
 impl Vehicle {
     pub(crate) fn parse(text: &str) -> PyResult<Vehicle> {
+        Vehicle::parse_text(text).py()
+    }
+
+    fn parse_text(text: &str) -> ahv::Result<Vehicle> {
         Ok(Vehicle {
-            description: Description::from_toml(text).py()?,
+            description: Description::from_toml(text)?,
             toml: text.to_string(),
             body: OnceLock::new(),
         })
@@ -55,7 +59,12 @@ impl Vehicle {
         altitude: f64,
         viscous: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (m, a, e) = (mach.as_slice()?, alpha.as_slice()?, elevator.as_slice()?);
+        // Copied: the sweep runs without the GIL, while Python could write the arrays.
+        let (m, a, e) = (
+            mach.as_array().to_vec(),
+            alpha.as_array().to_vec(),
+            elevator.as_array().to_vec(),
+        );
         if a.len() != m.len() || e.len() != m.len() {
             return Err(PyValueError::new_err(format!(
                 "mach, alpha and elevator must have one length: {}, {}, {}",
@@ -203,6 +212,77 @@ impl Vehicle {
     }
 }
 
+/// The database request of the Python arguments.
+#[allow(clippy::too_many_arguments)]
+fn database_request(
+    grid: &str,
+    mach: f64,
+    levels: usize,
+    altitude: f64,
+    holdout: usize,
+    seed: u64,
+    viscous: bool,
+    structure_temperature: f64,
+) -> PyResult<ahv::study::database::DatabaseRequest> {
+    use ahv::study::database::{DatabaseRequest, GridChoice};
+    let grid = match grid {
+        "table3" => GridChoice::Table3,
+        "trim" => GridChoice::AroundTrim { mach, levels },
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "grid = {other:?}: must be \"table3\" or \"trim\""
+            )));
+        }
+    };
+    Ok(DatabaseRequest {
+        grid,
+        altitude,
+        holdout,
+        seed,
+        options: Options::default()
+            .with_viscous(viscous)
+            .with_structure_temperature(structure_temperature),
+    })
+}
+
+/// The fitted model `fit` names: a dict (as `Vehicle.fit` returns), a path, JSON text, or
+/// "paper" (the paper's polynomials, its normalisation (a): Mach over 12).
+/// Also returns what pickles it: "paper", or the fit file's JSON text.
+fn fitted(
+    d: &Description,
+    fit: &Bound<'_, PyAny>,
+) -> PyResult<(String, Box<ahv::fit::FittedModel>, String)> {
+    use ahv::fit::{FitVehicle, FittedModel, PaperNormalisation};
+    let py = fit.py();
+    let (name, text) = if fit.is_instance_of::<PyDict>() {
+        let text: String = py
+            .import("json")?
+            .call_method1("dumps", (fit,))?
+            .extract()?;
+        ("in memory".to_string(), text)
+    } else {
+        let spec: String = fit.str()?.extract()?;
+        if spec == "paper" {
+            let omega = ahv::structure::Beam::new(d, 1)
+                .and_then(|b| b.frequencies(310.15))
+                .py()?[0];
+            let m = FittedModel::paper_calibrated(
+                PaperNormalisation::MachOver12,
+                FitVehicle::from_description(d, omega),
+            )
+            .py()?;
+            return Ok(("paper".into(), Box::new(m), "paper".into()));
+        }
+        if spec.trim_start().starts_with('{') {
+            ("in memory".to_string(), spec)
+        } else {
+            (spec.clone(), read(std::path::Path::new(&spec))?)
+        }
+    };
+    let file = ahv::io::fit::FitFile::parse(&name, &text).py()?;
+    Ok((name, Box::new(file.model), text))
+}
+
 /// The database rows as numpy columns named `prefix` + column.
 fn columns<'py>(
     py: Python<'py>,
@@ -234,13 +314,36 @@ fn columns<'py>(
     Ok(())
 }
 
+/// Largest vehicle or fit file read (the default vehicle is 5 kB).
+const MAX_FILE: u64 = 16 << 20;
+
+/// The text of a regular file of at most [`MAX_FILE`] bytes (never a FIFO or a device).
 fn read(path: &std::path::Path) -> PyResult<String> {
-    std::fs::read_to_string(path).map_err(|e| {
+    use std::io::Read;
+    let fail = |message: String| {
         crate::errors::to_py(ahv::Error::File {
             path: path.display().to_string(),
-            message: e.to_string(),
+            message,
         })
-    })
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(fail("not a regular file".into()));
+    }
+    if meta.len() > MAX_FILE {
+        return Err(fail(format!(
+            "{} bytes: larger than {MAX_FILE}",
+            meta.len()
+        )));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE + 1).read_to_string(&mut text))
+        .map_err(|e| fail(e.to_string()))?;
+    if text.len() as u64 > MAX_FILE {
+        return Err(fail(format!("larger than {MAX_FILE} bytes")));
+    }
+    Ok(text)
 }
 
 fn json<T: serde::Serialize>(v: &T) -> PyResult<String> {
@@ -261,21 +364,21 @@ impl Vehicle {
     fn from_toml(source: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
         let py = source.py();
         let os = py.import("os")?;
-        let is_path = source.is_instance(&os.getattr("PathLike")?)?;
-        let text: String = if is_path {
+        let text: String = if source.is_instance(&os.getattr("PathLike")?)? {
             let path: std::path::PathBuf = source.extract()?;
-            read(&path)?
+            py.detach(|| read(&path))?
         } else {
             let s: String = source.extract()?;
-            // A vehicle file always has a table header or a key; a one-line string
-            // without either is a path.
-            if !s.contains('\n') && !s.contains('=') {
-                read(std::path::Path::new(&s))?
+            // A file that exists is read; otherwise a vehicle file always has a table
+            // header or a key, and a one-line string without either is a path.
+            let path = std::path::Path::new(&s);
+            if (!s.contains('\n') && path.is_file()) || (!s.contains('\n') && !s.contains('=')) {
+                py.detach(|| read(path))?
             } else {
                 s
             }
         };
-        Vehicle::parse(&text)
+        py.detach(|| Vehicle::parse_text(&text)).py()
     }
 
     /// The description as a dict (the TOML's sections and keys).
@@ -316,7 +419,7 @@ impl Vehicle {
         let elevator = elevator.cloned().unwrap_or(zero);
         let (flat, shape): (Vec<Bound<'py, PyAny>>, Bound<'py, PyAny>) = helpers
             .getattr("broadcast")?
-            .call1((mach, alpha, elevator))?
+            .call1((ahv::study::MAX_CONDITIONS, mach, alpha, elevator))?
             .extract()?;
         let [m, a, e] = [0, 1, 2].map(|i| flat[i].extract::<PyReadonlyArray1<'py, f64>>());
         let columns = self.aero_points(py, m?, a?, e?, altitude, viscous)?;
@@ -344,8 +447,9 @@ impl Vehicle {
         &self,
         py: Python<'py>,
         temperature: f64,
-        modes: usize,
+        modes: i64,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let modes = count("modes", modes, 0, 1 << 32)?;
         let text = self.structure_json(py, temperature, modes)?;
         py.import("json")?.call_method1("loads", (text,))
     }
@@ -376,9 +480,10 @@ impl Vehicle {
         mach: f64,
         altitude: f64,
         values: Vec<f64>,
-        modes: usize,
+        modes: i64,
         viscous: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let modes = count("modes", modes, 0, 1 << 32)?;
         let text = self.pole_zero_json(py, swept, mach, altitude, values, modes, viscous)?;
         py.import("json")?.call_method1("loads", (text,))
     }
@@ -409,20 +514,25 @@ impl Vehicle {
     }
 
     /// The flight model of this vehicle with the given physics (see `ahv.Model`).
-    #[pyo3(signature = (modes=1, viscous=true, structure_temperature=310.15, round_earth=false, deflection_incidence=false, first_mode_hz=None, engine_limits=true))]
+    /// With `fit` — a fit as `Vehicle.fit` returns it, a fit file's path or JSON text, or
+    /// `"paper"` for the paper's own polynomials — the model flies those polynomials (one
+    /// mode) instead of the full physics, as `--model` does on the command line.
+    #[pyo3(signature = (modes=1, viscous=true, structure_temperature=310.15, round_earth=false, deflection_incidence=false, first_mode_hz=None, engine_limits=true, fit=None))]
     #[allow(clippy::too_many_arguments)]
     fn model(
         slf: &Bound<'_, Self>,
         py: Python<'_>,
-        modes: usize,
+        modes: i64,
         viscous: bool,
         structure_temperature: f64,
         round_earth: bool,
         deflection_incidence: bool,
         first_mode_hz: Option<f64>,
         engine_limits: bool,
+        fit: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Model> {
-        let p = physics(
+        let modes = count("modes", modes, 0, 1 << 32)?;
+        let mut p = physics(
             modes,
             viscous,
             structure_temperature,
@@ -431,7 +541,80 @@ impl Vehicle {
             first_mode_hz,
             engine_limits,
         );
-        Model::new(py, slf.clone().unbind(), p)
+        let mut source = None;
+        if let Some(fit) = fit {
+            let (name, model, text) = fitted(&slf.get().description, fit)?;
+            source = Some(text.into_pyobject(py)?.into_any().unbind());
+            let options = p.options;
+            p = ahv::study::Physics::fitted(name, *model);
+            p.options = options;
+            p.first_mode_hz = first_mode_hz;
+            p.engine_limits = engine_limits;
+        }
+        Model::new(py, slf.clone().unbind(), p, source)
+    }
+
+    /// Fits the paper's polynomials (eq. 39) to a database of this vehicle (`ahv
+    /// database` then `ahv fit`): the fit file as a dict — the five polynomials, their
+    /// relative errors on the grid, by cross-validation and on the held-out points — which
+    /// `Vehicle.model(fit=…)` flies.
+    #[pyo3(signature = (grid="table3", mach=8.0, levels=5, altitude=25_000.0, holdout=1000, seed=1, viscous=true, structure_temperature=310.15, max_degree=4, max_terms=50, folds=5))]
+    #[allow(clippy::too_many_arguments)]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        grid: &str,
+        mach: f64,
+        levels: i64,
+        altitude: f64,
+        holdout: i64,
+        seed: i64,
+        viscous: bool,
+        structure_temperature: f64,
+        max_degree: i64,
+        max_terms: i64,
+        folds: i64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (levels, holdout, seed) = (
+            count("levels", levels, 0, 1 << 32)?,
+            count("holdout", holdout, 0, 1 << 40)?,
+            count("seed", seed, 0, i64::MAX as u64)? as u64,
+        );
+        let max_degree = count("max_degree", max_degree, 0, 255)? as u8;
+        let max_terms = count("max_terms", max_terms, 0, 1 << 32)?;
+        let folds = count("folds", folds, 0, 1 << 32)?;
+        use ahv::study::database::{Database, FitRequest};
+        let r = database_request(
+            grid,
+            mach,
+            levels,
+            altitude,
+            holdout,
+            seed,
+            viscous,
+            structure_temperature,
+        )?;
+        let fit = FitRequest {
+            settings: ahv::fit::FitSettings::new(max_degree, max_terms, folds, 1),
+            database: "in memory".into(),
+            altitude,
+            structure_temperature,
+            vehicle_sha256: None,
+        };
+        let d = &self.description;
+        let file = py
+            .detach(|| {
+                install(|| -> ahv::Result<_> {
+                    let db = r.run(d, &())?;
+                    fit.run(
+                        d,
+                        &Database::samples(&db.rows),
+                        &Database::samples(&db.holdout),
+                    )
+                })
+            })
+            .py()?;
+        crate::model::loads(py, &file)
     }
 
     /// The coefficient database (`ahv database`): `grid="table3"` (the paper's Table 3) or
@@ -447,33 +630,29 @@ impl Vehicle {
         py: Python<'py>,
         grid: &str,
         mach: f64,
-        levels: usize,
+        levels: i64,
         altitude: f64,
-        holdout: usize,
-        seed: u64,
+        holdout: i64,
+        seed: i64,
         viscous: bool,
         structure_temperature: f64,
         frame: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        use ahv::study::database::{DatabaseRequest, GridChoice};
-        let grid = match grid {
-            "table3" => GridChoice::Table3,
-            "trim" => GridChoice::AroundTrim { mach, levels },
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "grid = {other:?}: must be \"table3\" or \"trim\""
-                )));
-            }
-        };
-        let r = DatabaseRequest {
+        let (levels, holdout, seed) = (
+            count("levels", levels, 0, 1 << 32)?,
+            count("holdout", holdout, 0, 1 << 40)?,
+            count("seed", seed, 0, i64::MAX as u64)? as u64,
+        );
+        let r = database_request(
             grid,
+            mach,
+            levels,
             altitude,
             holdout,
             seed,
-            options: Options::default()
-                .with_viscous(viscous)
-                .with_structure_temperature(structure_temperature),
-        };
+            viscous,
+            structure_temperature,
+        )?;
         let d = &self.description;
         let db = py.detach(|| install(|| r.run(d, &()))).py()?;
         let out = PyDict::new(py);
@@ -490,12 +669,21 @@ impl Vehicle {
     /// `quick` for the short preset. Returns the path of the page.
     #[pyo3(signature = (out, quick=false))]
     fn report(&self, py: Python<'_>, out: std::path::PathBuf, quick: bool) -> PyResult<String> {
+        // Refused before the analyses run: a destination that is not an earlier report.
+        ahv_report::report::check_destination(&out).map_err(|e| file_error(&out, &e))?;
         let d = &self.description;
         let toml = &self.toml;
-        let page = py
-            .detach(|| install(|| ahv_report_run(d, toml, &out, quick)))
-            .map_err(runtime)?;
-        Ok(page)
+        let plan = if quick {
+            ahv_report::report::Plan::quick()
+        } else {
+            ahv_report::report::Plan::full()
+        };
+        let report = py
+            .detach(|| install(|| plan.run(d, None, toml, &())))
+            .map_err(|e| runtime(e.to_string()))?;
+        py.detach(|| report.write(&out))
+            .map_err(|e| file_error(&out, &e))?;
+        Ok(out.join("index.html").display().to_string())
     }
 
     fn __reduce__<'py>(
@@ -517,21 +705,10 @@ impl Vehicle {
     fn __eq__(&self, other: &Vehicle) -> bool {
         self.description == other.description
     }
-}
 
-/// Runs the report and writes it; the page's path, or why it could not be made.
-fn ahv_report_run(
-    d: &Description,
-    toml: &str,
-    out: &std::path::Path,
-    quick: bool,
-) -> Result<String, String> {
-    let plan = if quick {
-        ahv_report::report::Plan::quick()
-    } else {
-        ahv_report::report::Plan::full()
-    };
-    let report = plan.run(d, None, toml, &()).map_err(|e| e.to_string())?;
-    report.write(out).map_err(|e| e.to_string())?;
-    Ok(out.join("index.html").display().to_string())
+    fn __hash__(&self) -> u64 {
+        // Equal descriptions have equal fingerprints.
+        let f = self.description.fingerprint();
+        u64::from_str_radix(&f[..16], 16).unwrap_or(0)
+    }
 }

@@ -79,3 +79,63 @@ def test_a_simulation_leaving_the_model_says_when(model, design):
     with pytest.raises(ahv.SimulationError) as e:
         model.simulate(design.x, u=np.array([0.3, 0.0]), duration=600.0, dt=0.5)
     assert e.value.time > 0.0 and isinstance(e.value.cause, ahv.Error)
+
+
+def test_work_is_bounded_before_it_starts(vehicle, model, design):
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(ahv.OutOfRangeError) as e:
+        vehicle.aero(np.ones((100_000, 1)), np.zeros((1, 100_000)))  # 1e10 points
+    assert e.value.quantity == "aerodynamic conditions" and e.value.value == 1e10
+    with pytest.raises(ahv.OutOfRangeError):
+        vehicle.aero(8.0, np.zeros(0))
+    for kwargs in [dict(duration=1e12, dt=0.01), dict(duration=10.0, dt=1e-9), dict(duration=0.1, dt=0.01, step=1e-9)]:
+        with pytest.raises(ahv.OutOfRangeError):
+            model.simulate(design.x, u=design.u, **kwargs)
+    assert time.perf_counter() - t0 < 2.0
+    with pytest.raises(ValueError, match="step"):
+        model.simulate(design.x, u=design.u, duration=1.0, adaptive=True, step=0.5)
+
+
+def test_integer_arguments_name_their_range(vehicle):
+    for call in [lambda: vehicle.model(modes=-1), lambda: ahv.set_num_threads(-1), lambda: vehicle.database(levels=-3)]:
+        with pytest.raises(ValueError, match="valid range"):
+            call()
+
+
+def test_array_likes_are_accepted(model, design):
+    dx = model.derivatives(list(design.x), tuple(design.u))
+    np.testing.assert_array_equal(dx, model.derivatives(design.x, design.u))
+    strided = np.repeat(design.x, 2)[::2]
+    np.testing.assert_array_equal(model.derivatives(strided, design.u), dx)
+
+
+def test_a_trim_of_another_vehicle_is_refused(vehicle, model, design):
+    heavier = ahv.Vehicle.from_toml(vehicle.to_toml().replace("[reference]", "[[mass.point]]\nmass = 5000.0\nx = 0.6\nz = 0.0\n\n[reference]", 1))
+    other = heavier.model().trim(8.0, 25_000.0)
+    with pytest.raises(ValueError, match="another vehicle"):
+        model.linearize(other)
+    with pytest.raises(ValueError):
+        model.linearize(vehicle.model(viscous=False).trim(8.0, 25_000.0))
+
+
+def test_a_path_with_an_equals_sign_is_a_path(tmp_path, vehicle):
+    folder = tmp_path / "run=1"
+    folder.mkdir()
+    (folder / "v.toml").write_text(vehicle.to_toml())
+    assert ahv.Vehicle.from_toml(str(folder / "v.toml")) == vehicle
+    with pytest.raises(ahv.FileError, match="regular file"):
+        ahv.Vehicle.from_toml(tmp_path)
+
+
+def test_a_report_never_replaces_what_is_not_a_report(vehicle, tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "thesis.tex").write_text("x")
+    with pytest.raises(ahv.FileError, match="holds no report"):
+        vehicle.report(mine, quick=True)
+    assert (mine / "thesis.tex").read_text() == "x"
+    (tmp_path / "notes.txt").write_text("y")
+    with pytest.raises(ahv.FileError, match="is a file"):
+        vehicle.report(tmp_path / "notes.txt", quick=True)

@@ -30,8 +30,11 @@ def test_a_model_with_other_physics_pickles_with_them(vehicle):
 def test_objects_are_immutable(design, vehicle):
     with pytest.raises(AttributeError):
         design.alpha = 0.0
-    with pytest.raises(ValueError):
-        design.x[0] = 1.0  # a read-only view
+    # Arrays are copies: writing one leaves the object as it was.
+    x = design.x
+    x[0] = 1.0
+    assert design.x[0] != 1.0
+    assert hash(vehicle) == hash(ahv.Vehicle.default()) and vehicle in {ahv.Vehicle.default()}
 
 
 def test_a_long_call_releases_the_gil(vehicle):

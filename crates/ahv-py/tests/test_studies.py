@@ -74,3 +74,22 @@ def test_the_report_is_written_whole(vehicle, tmp_path):
     assert (out / "data" / "db.csv").is_file()
     # No temporary folder is left beside it.
     assert [p.name for p in tmp_path.iterdir()] == ["report"]
+
+
+def test_a_fit_flies_and_pickles(vehicle, design):
+    import pickle
+
+    fit = vehicle.fit(grid="trim", levels=3, holdout=50, viscous=False, max_terms=30)
+    quality = {q["coefficient"]: q for q in fit["quality"]}
+    assert set(quality) == {"cl", "cd", "cm", "ct", "cn"}
+    assert quality["cl"]["re_holdout_percent"] < 5.0
+    fitted = vehicle.model(fit=fit, viscous=False)
+    assert "fitted" in repr(fitted)
+    t = fitted.trim(8.0, 25_000.0)
+    # A fit around this trim trims near it (the full model's trim is viscous; the fit's
+    # database is inviscid: the α differ by the friction's share of the balance).
+    assert abs(t.alpha - design.alpha) < 0.02
+    back = pickle.loads(pickle.dumps(fitted))
+    assert back.trim(8.0, 25_000.0).to_dict() == t.to_dict()
+    paper = vehicle.model(fit="paper")
+    assert "paper" in repr(paper)

@@ -23,6 +23,11 @@ pub enum Method {
     },
 }
 
+/// Most output samples one integration may hold: work and memory bounded before it starts.
+pub const MAX_SAMPLES: f64 = 1e6;
+/// Most fixed steps one integration may take (about an hour of the full model).
+pub const MAX_STEPS: f64 = 1e7;
+
 /// A simulated trajectory on the output grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
@@ -120,6 +125,11 @@ pub fn integrate(
         output_step,
         Limit::Within(1e-9, duration),
     )?;
+    check(
+        "output samples (duration / output step)",
+        duration / output_step,
+        Limit::AtMost(MAX_SAMPLES),
+    )?;
     let outputs = (duration / output_step + 1e-9).floor() as usize;
     let mut traj = Trajectory {
         time: vec![0.0],
@@ -140,6 +150,11 @@ pub fn integrate(
                 step,
                 Limit::Within(1e-9, output_step),
             )?;
+            check(
+                "RK4 steps (duration / step)",
+                duration / step,
+                Limit::AtMost(MAX_STEPS),
+            )?;
             let per = (output_step / step).round().max(1.0) as usize;
             let h = output_step / per as f64;
             for k in 1..=outputs {
@@ -156,13 +171,15 @@ pub fn integrate(
             check("relative tolerance", rtol, Limit::Within(1e-14, 1.0))?;
             check("absolute tolerance", atol, Limit::Within(0.0, 1.0))?;
             let mut h = output_step;
+            let mut taken = 0usize;
             let mut k1 = counting(t, &x)?;
             for k in 1..=outputs {
                 let t_out = k as f64 * output_step;
                 let mut guard = 0;
                 while t < t_out - 1e-12 * t_out.max(1.0) {
                     guard += 1;
-                    if guard > 1_000_000 || h < 1e-12 {
+                    taken += 1;
+                    if guard > 1_000_000 || h < 1e-12 || taken as f64 > MAX_STEPS {
                         return Err(Error::NoConvergence {
                             solver: "Dormand–Prince step size",
                             iterations: guard,
@@ -267,6 +284,18 @@ pub fn simulate_sampled<M: Model>(
         output_step,
         Limit::Within(1e-9, duration),
     )?;
+    check(
+        "output samples (duration / output step)",
+        duration / output_step,
+        Limit::AtMost(MAX_SAMPLES),
+    )?;
+    if let Method::Rk4 { step } = method {
+        check(
+            "RK4 steps (duration / step)",
+            duration / step,
+            Limit::AtMost(MAX_STEPS),
+        )?;
+    }
     let samples = (duration / output_step + 1e-9).floor() as usize;
     let at = |time: f64| {
         move |e: Error| Error::AtTime {
@@ -547,6 +576,22 @@ mod tests {
         assert!((end / expect - 1.0).abs() < 0.03, "{end} vs {expect}");
         let open_expect = 0.1 * (-zeta * omega * 2.0).exp();
         assert!(end < 0.5 * open_expect);
+    }
+
+    #[test]
+    fn unbounded_work_is_refused_before_it_starts() {
+        let x0 = [100.0, 0.0, 0.0, 0.0, 1000.0, 0.0, 0.0];
+        let refused = |duration: f64, dt: f64, method: Method| {
+            let open = simulate(&Forced, &x0, |_| [0.0, 0.0], duration, dt, method);
+            let closed =
+                simulate_sampled(&Forced, &x0, |_, _| Ok([0.0, 0.0]), duration, dt, method);
+            matches!(open, Err(Error::OutOfRange { .. }))
+                && matches!(closed, Err(Error::OutOfRange { .. }))
+        };
+        // 1e14 samples, 1e10 samples, 1e8 RK4 steps.
+        assert!(refused(1e12, 0.01, Method::Rk4 { step: 0.01 }));
+        assert!(refused(10.0, 1e-9, Method::Rk4 { step: 1e-9 }));
+        assert!(refused(0.1, 0.01, Method::Rk4 { step: 1e-9 }));
     }
 
     #[test]

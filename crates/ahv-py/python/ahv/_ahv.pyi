@@ -20,7 +20,6 @@ __all__ = [
 __version__: str
 
 _FloatArray = npt.NDArray[np.float64]
-_ArrayLike = float | Sequence[float] | npt.NDArray[np.float64]
 
 def set_num_threads(n: int) -> None:
     """Bounds the threads every later analysis uses to `n` (1–1024); 0: one per core."""
@@ -41,9 +40,9 @@ class Vehicle:
     def trim(self, mach: float, altitude: float, **physics: Any) -> Trim: ...
     def aero(
         self,
-        mach: _ArrayLike,
-        alpha: _ArrayLike,
-        elevator: _ArrayLike | None = None,
+        mach: npt.ArrayLike,
+        alpha: npt.ArrayLike,
+        elevator: npt.ArrayLike | None = None,
         altitude: float = 25000.0,
         viscous: bool = True,
     ) -> dict[str, Any]: ...
@@ -92,9 +91,25 @@ class Vehicle:
         deflection_incidence: bool = False,
         first_mode_hz: float | None = None,
         engine_limits: bool = True,
+        fit: dict[str, Any] | str | os.PathLike[str] | None = None,
     ) -> Model: ...
+    def fit(
+        self,
+        grid: str = "table3",
+        mach: float = 8.0,
+        levels: int = 5,
+        altitude: float = 25000.0,
+        holdout: int = 1000,
+        seed: int = 1,
+        viscous: bool = True,
+        structure_temperature: float = 310.15,
+        max_degree: int = 4,
+        max_terms: int = 50,
+        folds: int = 5,
+    ) -> dict[str, Any]: ...
     def __reduce__(self) -> tuple[Any, tuple[str]]: ...
     def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
 
 @final
 class Model:
@@ -109,14 +124,14 @@ class Model:
     @property
     def inputs(self) -> list[str]: ...
     def physics_json(self) -> str: ...
-    def derivatives(self, x: _FloatArray, u: _FloatArray) -> _FloatArray: ...
-    def jacobian(self, x: _FloatArray, u: _FloatArray) -> tuple[_FloatArray, _FloatArray]: ...
-    def outputs(self, x: _FloatArray, u: _FloatArray) -> dict[str, float]: ...
+    def derivatives(self, x: npt.ArrayLike, u: npt.ArrayLike) -> _FloatArray: ...
+    def jacobian(self, x: npt.ArrayLike, u: npt.ArrayLike) -> tuple[_FloatArray, _FloatArray]: ...
+    def outputs(self, x: npt.ArrayLike, u: npt.ArrayLike) -> dict[str, float]: ...
     def simulate(
         self,
-        x0: _FloatArray,
-        u: _FloatArray | None = None,
-        controller: Callable[[float, _FloatArray], Sequence[float]] | None = None,
+        x0: npt.ArrayLike,
+        u: npt.ArrayLike | None = None,
+        controller: Callable[[float, _FloatArray], npt.ArrayLike] | None = None,
         duration: float = 10.0,
         dt: float = 0.01,
         adaptive: bool = False,

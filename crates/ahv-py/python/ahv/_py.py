@@ -3,16 +3,29 @@ xarray hand-offs, pickling helpers. The native module calls into these."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 
-def broadcast(*arrays: Any) -> tuple[list[np.ndarray], tuple[int, ...]]:
-    """Broadcasts the arguments to one shape; returns them flattened (float64,
-    contiguous) and that shape."""
-    b = np.broadcast_arrays(*[np.asarray(a, dtype=np.float64) for a in arrays])
-    shape = b[0].shape
+def broadcast(limit: int, *arrays: Any) -> tuple[list[np.ndarray], tuple[int, ...]]:
+    """Broadcasts the arguments to one shape of at most `limit` points, refused before
+    any array of that shape is made; returns them flattened (float64, contiguous) and the
+    shape."""
+    from ._errors import OutOfRangeError
+
+    a = [np.asarray(x, dtype=np.float64) for x in arrays]
+    shape = np.broadcast_shapes(*(x.shape for x in a))
+    size = math.prod(shape)
+    if not 1 <= size <= limit:
+        raise OutOfRangeError(
+            f"aerodynamic conditions = {size} is outside the valid range: must be in [1, {limit}]",
+            quantity="aerodynamic conditions",
+            value=float(size),
+            limit=f"in [1, {limit}]",
+        )
+    b = np.broadcast_arrays(*a)
     return [np.ascontiguousarray(x.ravel()) for x in b], shape
 
 

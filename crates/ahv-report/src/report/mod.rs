@@ -238,7 +238,7 @@ impl Report {
     /// Writes `index.html` and `data/…` to folder `out`, all or nothing: the files are
     /// written to a temporary folder beside `out`, which is renamed over `out` only once
     /// complete, so a failed write never leaves a half-written report nor clobbers an
-    /// earlier one.
+    /// earlier one. `out` must pass [`check_destination`].
     ///
     /// # Errors
     /// The file system's, with the path it failed on.
@@ -247,6 +247,7 @@ impl Report {
             let path = path.display().to_string();
             move |e: std::io::Error| std::io::Error::new(e.kind(), format!("'{path}': {e}"))
         };
+        check_destination(out)?;
         let parent = match out.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -638,6 +639,51 @@ impl Plan {
     }
 }
 
+/// Whether `out` may receive a report: absent, an empty folder, or a folder holding a
+/// previous report (its `index.html` and `data/`), whose parent folder can be written. A
+/// report never replaces anything else — a file, or a folder of the user's.
+///
+/// # Errors
+/// `InvalidInput` naming what is in the way; the file system's error for a parent that
+/// cannot be created or written.
+pub fn check_destination(out: &Path) -> std::io::Result<()> {
+    use std::io::{Error, ErrorKind};
+    let refuse = |why: &str| {
+        Error::new(
+            ErrorKind::InvalidInput,
+            format!(
+                "'{}' {why}: a report replaces only an earlier report",
+                out.display()
+            ),
+        )
+    };
+    if out.is_file() {
+        return Err(refuse("is a file"));
+    }
+    if out.is_dir() {
+        let previous = out.join("index.html").is_file() && out.join("data").is_dir();
+        let empty = std::fs::read_dir(out)?.next().is_none();
+        if !previous && !empty {
+            return Err(refuse("is a folder that holds no report"));
+        }
+    }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent)
+        .map_err(|e| Error::new(e.kind(), format!("'{}': {e}", parent.display())))?;
+    let probe = parent.join(format!(".ahv-report-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| {
+        Error::new(
+            e.kind(),
+            format!("'{}' cannot be written: {e}", parent.display()),
+        )
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// No stage of a report ran; the first stage's error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EveryStageFailed(pub String);
@@ -655,5 +701,45 @@ fn ahv_command(words: &str, vehicle: Option<&str>) -> String {
     match vehicle {
         Some(f) => format!("ahv {words} --vehicle {f}"),
         None => format!("ahv {words}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_report_replaces_only_an_earlier_report() {
+        let root = std::env::temp_dir().join(format!("ahv-destination-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        // Absent, or an empty folder: fine.
+        assert!(check_destination(&root.join("new")).is_ok());
+        std::fs::create_dir(root.join("empty")).unwrap();
+        assert!(check_destination(&root.join("empty")).is_ok());
+        // A file, or a folder of the user's: refused, and left as it was.
+        std::fs::write(root.join("thesis.tex"), "x").unwrap();
+        let e = check_destination(&root.join("thesis.tex")).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        std::fs::create_dir(root.join("mine")).unwrap();
+        std::fs::write(root.join("mine/notes.txt"), "x").unwrap();
+        assert!(check_destination(&root.join("mine")).is_err());
+        let report = Report {
+            page: "<html></html>".into(),
+            files: vec![("data/x.json".into(), b"{}".to_vec())],
+            stages: vec![],
+            results: Results::default(),
+        };
+        assert!(report.write(&root.join("mine")).is_err());
+        assert_eq!(
+            std::fs::read_to_string(root.join("mine/notes.txt")).unwrap(),
+            "x"
+        );
+        // An earlier report is replaced whole.
+        report.write(&root.join("r")).unwrap();
+        assert!(check_destination(&root.join("r")).is_ok());
+        report.write(&root.join("r")).unwrap();
+        assert!(root.join("r/index.html").is_file() && root.join("r/data/x.json").is_file());
+        let _ = std::fs::remove_dir_all(&root);
     }
 }

@@ -12,7 +12,7 @@ use crate::study::{AnyModel, Physics};
 use crate::trim::trim;
 
 /// Most output samples one simulation may hold.
-pub const MAX_SAMPLES: f64 = 1e6;
+pub use crate::dynamics::MAX_SAMPLES;
 
 /// A simulation.
 #[derive(Debug, Clone, PartialEq)]
