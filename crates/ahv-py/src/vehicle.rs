@@ -217,14 +217,19 @@ impl Vehicle {
 fn database_request(
     grid: &str,
     mach: f64,
-    levels: usize,
+    levels: i64,
     altitude: f64,
-    holdout: usize,
-    seed: u64,
+    holdout: i64,
+    seed: i64,
     viscous: bool,
     structure_temperature: f64,
 ) -> PyResult<ahv::study::database::DatabaseRequest> {
     use ahv::study::database::{DatabaseRequest, GridChoice};
+    let (levels, holdout, seed) = (
+        count("levels", levels, 0, 1 << 32)?,
+        count("holdout", holdout, 0, 1 << 40)?,
+        count("seed", seed, 0, i64::MAX as u64)? as u64,
+    );
     let grid = match grid {
         "table3" => GridChoice::Table3,
         "trim" => GridChoice::AroundTrim { mach, levels },
@@ -575,11 +580,6 @@ impl Vehicle {
         max_terms: i64,
         folds: i64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (levels, holdout, seed) = (
-            count("levels", levels, 0, 1 << 32)?,
-            count("holdout", holdout, 0, 1 << 40)?,
-            count("seed", seed, 0, i64::MAX as u64)? as u64,
-        );
         let max_degree = count("max_degree", max_degree, 0, 255)? as u8;
         let max_terms = count("max_terms", max_terms, 0, 1 << 32)?;
         let folds = count("folds", folds, 0, 1 << 32)?;
@@ -638,11 +638,6 @@ impl Vehicle {
         structure_temperature: f64,
         frame: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (levels, holdout, seed) = (
-            count("levels", levels, 0, 1 << 32)?,
-            count("holdout", holdout, 0, 1 << 40)?,
-            count("seed", seed, 0, i64::MAX as u64)? as u64,
-        );
         let r = database_request(
             grid,
             mach,

@@ -107,6 +107,30 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+/// The number of output samples after t = 0, with the work bounded before it starts:
+/// at most [`MAX_SAMPLES`] samples and, for RK4, [`MAX_STEPS`] steps.
+fn samples(duration: f64, output_step: f64, method: Method) -> Result<usize> {
+    check("duration (s)", duration, Limit::Above(0.0))?;
+    check(
+        "output step (s)",
+        output_step,
+        Limit::Within(1e-9, duration),
+    )?;
+    check(
+        "output samples (duration / output step)",
+        duration / output_step,
+        Limit::AtMost(MAX_SAMPLES),
+    )?;
+    if let Method::Rk4 { step } = method {
+        check(
+            "RK4 steps (duration / step)",
+            duration / step,
+            Limit::AtMost(MAX_STEPS),
+        )?;
+    }
+    Ok((duration / output_step + 1e-9).floor() as usize)
+}
+
 /// Integrates ẋ = f(t, x) from `x0` over [0, `duration`], reporting every `output_step`.
 ///
 /// # Errors
@@ -119,18 +143,7 @@ pub fn integrate(
     output_step: f64,
     method: Method,
 ) -> Result<Trajectory> {
-    check("duration (s)", duration, Limit::Above(0.0))?;
-    check(
-        "output step (s)",
-        output_step,
-        Limit::Within(1e-9, duration),
-    )?;
-    check(
-        "output samples (duration / output step)",
-        duration / output_step,
-        Limit::AtMost(MAX_SAMPLES),
-    )?;
-    let outputs = (duration / output_step + 1e-9).floor() as usize;
+    let outputs = samples(duration, output_step, method)?;
     let mut traj = Trajectory {
         time: vec![0.0],
         states: vec![x0.to_vec()],
@@ -150,11 +163,7 @@ pub fn integrate(
                 step,
                 Limit::Within(1e-9, output_step),
             )?;
-            check(
-                "RK4 steps (duration / step)",
-                duration / step,
-                Limit::AtMost(MAX_STEPS),
-            )?;
+
             let per = (output_step / step).round().max(1.0) as usize;
             let h = output_step / per as f64;
             for k in 1..=outputs {
@@ -278,25 +287,7 @@ pub fn simulate_sampled<M: Model>(
         x0.len() as f64,
         Limit::Within(model.states() as f64, model.states() as f64),
     )?;
-    check("duration (s)", duration, Limit::Above(0.0))?;
-    check(
-        "output step (s)",
-        output_step,
-        Limit::Within(1e-9, duration),
-    )?;
-    check(
-        "output samples (duration / output step)",
-        duration / output_step,
-        Limit::AtMost(MAX_SAMPLES),
-    )?;
-    if let Method::Rk4 { step } = method {
-        check(
-            "RK4 steps (duration / step)",
-            duration / step,
-            Limit::AtMost(MAX_STEPS),
-        )?;
-    }
-    let samples = (duration / output_step + 1e-9).floor() as usize;
+    let samples = samples(duration, output_step, method)?;
     let at = |time: f64| {
         move |e: Error| Error::AtTime {
             time,

@@ -21,22 +21,8 @@ from ._ahv import (
     get_num_threads,
     set_num_threads,
 )
-from ._errors import (
-    ConvergenceError,
-    DetachedShockError,
-    Error,
-    FileError,
-    InletUnstartError,
-    InvalidVehicleError,
-    MeshFileError,
-    NonFiniteError,
-    OutOfRangeError,
-    SimulationError,
-    ThermalChokingError,
-    TrimError,
-    UnsupportedError,
-    VehicleFileError,
-)
+from . import _errors
+from ._errors import *  # noqa: F403 - every exception class, listed in _errors.__all__
 
 __all__ = [
     "Vehicle",
@@ -46,18 +32,5 @@ __all__ = [
     "set_num_threads",
     "get_num_threads",
     "__version__",
-    "Error",
-    "OutOfRangeError",
-    "DetachedShockError",
-    "ThermalChokingError",
-    "VehicleFileError",
-    "InvalidVehicleError",
-    "MeshFileError",
-    "InletUnstartError",
-    "TrimError",
-    "SimulationError",
-    "NonFiniteError",
-    "UnsupportedError",
-    "FileError",
-    "ConvergenceError",
+    *_errors.__all__,
 ]
