@@ -63,6 +63,8 @@ enum Command {
     /// Flight control: LQR with integral action at a trim, its margins, the closed loop flown on the nonlinear flexible vehicle
     #[command(subcommand)]
     Control(commands::control::ControlCommand),
+    /// The vehicle as an FMI 2.0 co-simulation unit (.fmu) for Simulink, OpenModelica, FMPy
+    Fmu(Box<commands::fmu::FmuArgs>),
     /// The vehicle description: print the default, check a file
     #[command(subcommand)]
     Vehicle(commands::vehicle::VehicleCommand),
@@ -126,6 +128,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Report(args) => commands::report::run(args),
+        Command::Fmu(args) => commands::fmu::run(args),
         Command::Atmosphere(args) => commands::atmosphere::run(args),
         Command::Aero(args) => commands::aero::run(args),
         Command::Structure(args) => commands::structure::run(args),

@@ -315,6 +315,46 @@ pub fn equations_of_motion<T: Scalar>(
     dx
 }
 
+/// A borrowed model is the model: analyses that own their model (the
+/// [`Simulator`](crate::study::simulator::Simulator)) can run on a borrowed one.
+impl<M: Model + ?Sized> Model for &M {
+    fn modes(&self) -> usize {
+        (**self).modes()
+    }
+    fn derivatives<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<Vec<T>> {
+        (**self).derivatives(x, u)
+    }
+    fn derivatives_f64(&self, x: &[f64], u: &[f64; 2]) -> Result<Vec<f64>> {
+        (**self).derivatives_f64(x, u)
+    }
+    fn derivatives_along(
+        &self,
+        x: &[f64],
+        u: &[f64; 2],
+        directions: &[(Vec<f64>, [f64; 2])],
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        (**self).derivatives_along(x, u, directions)
+    }
+    fn states(&self) -> usize {
+        (**self).states()
+    }
+    fn frequencies(&self) -> Vec<f64> {
+        (**self).frequencies()
+    }
+    fn trim_settings(&self) -> TrimSettings {
+        (**self).trim_settings()
+    }
+    fn speed_of_sound(&self, h: f64) -> Result<f64> {
+        (**self).speed_of_sound(h)
+    }
+    fn station(&self, fraction: f64) -> Station {
+        (**self).station(fraction)
+    }
+    fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<FlightOutputs> {
+        (**self).outputs(x, u)
+    }
+}
+
 /// A model with its rigid-body states frozen: only the flexible modes evolve, at the flight
 /// condition of the state (the aeroelastic response to a structural disturbance, the
 /// paper's Fig. 7, and the structural divergence sweep).

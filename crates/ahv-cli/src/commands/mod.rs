@@ -8,6 +8,7 @@ pub mod divergence;
 pub mod engine;
 pub mod fit;
 pub mod flight;
+pub mod fmu;
 pub mod geometry;
 pub mod linearize;
 pub mod report;

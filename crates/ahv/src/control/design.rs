@@ -337,26 +337,10 @@ impl Controller {
         }
     }
 
-    /// The measurements `(V, α_m, Q_m, θ_m, h)` at plant state `x` ([`MEASUREMENTS`]).
+    /// The measurements `(V, α_m, Q_m, θ_m, h)` at plant state `x` ([`MEASUREMENTS`];
+    /// [`super::sensors::measure`]).
     pub fn measure(&self, x: &[f64]) -> [f64; 5] {
-        let n = self.modes();
-        let (s, sdot) = self
-            .station
-            .shapes
-            .iter()
-            .enumerate()
-            .fold((0.0, 0.0), |(s, sd), (i, (_, slope))| {
-                (s + slope * x[RIGID + i], sd + slope * x[RIGID + n + i])
-            });
-        let r = -s.atan();
-        let rdot = -sdot / (1.0 + s * s);
-        [
-            x[index::V],
-            x[index::ALPHA] + r,
-            x[index::Q] + rdot,
-            x[index::THETA] + r,
-            x[index::H],
-        ]
+        super::sensors::measure(&self.station, x)
     }
 
     /// ∂(measurements)/∂x at the trim (5 × plant states).

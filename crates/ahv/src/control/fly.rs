@@ -5,12 +5,10 @@
 use serde::Serialize;
 
 use super::design::Controller;
+use super::sensors::normal_acceleration_g;
 use crate::dynamics::{Method, integrate};
 use crate::error::{Error, Limit, Result, check};
 use crate::model::{Model, index};
-
-/// Standard gravity (m/s²), for the accelerometer in g.
-const G0: f64 = 9.80665;
 
 /// Steps in the speed and altitude commands.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -134,7 +132,6 @@ pub fn fly<M: Model>(
         reference: Vec::new(),
         evaluations: traj.evaluations,
     };
-    let n = model.modes();
     for (&t, x) in traj.time.iter().zip(&traj.states) {
         let (dy, c) = split(x);
         let xa = &x[lay.actuators..lay.actuators + 4];
@@ -146,22 +143,7 @@ pub fn fly<M: Model>(
                 time: t,
                 error: Box::new(e),
             })?;
-        // Specific force normal to the flight path, V γ̇ + g cos γ, plus the station's pitch
-        // acceleration and local bending acceleration.
-        let gamma = x[index::THETA] - x[index::ALPHA];
-        let gamma_dot = x[index::Q] - xd[index::ALPHA];
-        let bending: f64 = controller
-            .station
-            .shapes
-            .iter()
-            .enumerate()
-            .map(|(i, (phi, _))| phi * xd[index::RIGID + n + i])
-            .sum();
-        let nz = (x[index::V] * gamma_dot
-            + G0 * gamma.cos()
-            + controller.station.arm * xd[index::Q]
-            + bending)
-            / G0;
+        let nz = normal_acceleration_g(&controller.station, &x[..p], &xd);
         flight.states.push(x[..p].to_vec());
         flight.elevator_rad.push(u[0]);
         flight.elevator_rate_rad_s.push(rate);

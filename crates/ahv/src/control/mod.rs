@@ -7,6 +7,7 @@
 //! - [`mod@design`]: the cruise controller at a trim — residualised design model, integrators on
 //!   V and h, measurements at the IMU station, the structural notch, the actuators.
 //! - [`mod@fly`]: the nonlinear closed loop.
+//! - [`sensors`]: what body-mounted sensors read on the bending vehicle.
 //! - [`schedule`]: controllers over Mach × altitude, interpolated C¹ between the nodes.
 
 pub mod design;
@@ -14,6 +15,7 @@ pub mod fly;
 pub mod lqr;
 pub mod margins;
 pub mod schedule;
+pub mod sensors;
 
 pub use design::{Controller, DesignSettings, NOTCH_DAMPING, Notch, Weights, design, residualise};
 pub use fly::{Command, Flight, fly};

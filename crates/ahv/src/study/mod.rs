@@ -27,6 +27,7 @@ pub mod linear;
 pub mod open_loop;
 pub mod physics;
 pub mod simulate;
+pub mod simulator;
 pub mod structure;
 pub mod trim;
 pub mod validation;

@@ -1,13 +1,15 @@
 //! A time response of the vehicle: from a level-flight state or the trim, with an elevator
-//! doublet and a bending disturbance, RK4 or Dormand–Prince, on a fixed output grid.
+//! doublet and a bending disturbance, RK4 or Dormand–Prince, on a fixed output grid. Fixed-step
+//! RK4 runs on the [`Simulator`] stepper, controls held over each step.
 
 use serde::Serialize;
 
 use crate::atmosphere::us76;
 use crate::description::Description;
-use crate::dynamics::{Method, simulate};
+use crate::dynamics::{Method, Trajectory, simulate};
 use crate::error::{Limit, Result, check};
 use crate::model::{FrozenRigid, Model};
+use crate::study::simulator::Simulator;
 use crate::study::{AnyModel, Physics};
 use crate::trim::trim;
 
@@ -122,26 +124,48 @@ impl SimulationRequest {
             Some((amp, w)) if (1.0 + w..1.0 + 2.0 * w).contains(&t) => de0 - amp,
             _ => de0,
         };
-        let method = if self.adaptive {
-            Method::DormandPrince {
-                rtol: 1e-8,
-                atol: 1e-8,
+        let traj = if self.adaptive || self.structure_only {
+            let method = if self.adaptive {
+                Method::DormandPrince {
+                    rtol: 1e-8,
+                    atol: 1e-8,
+                }
+            } else {
+                Method::Rk4 { step: self.dt }
+            };
+            let controls = |t: f64| [elevator(t), fer];
+            if self.structure_only {
+                simulate(
+                    &FrozenRigid(&m),
+                    &x0,
+                    controls,
+                    self.duration,
+                    self.dt,
+                    method,
+                )?
+            } else {
+                simulate(&m, &x0, controls, self.duration, self.dt, method)?
             }
         } else {
-            Method::Rk4 { step: self.dt }
-        };
-        let controls = |t: f64| [elevator(t), fer];
-        let traj = if self.structure_only {
-            simulate(
-                &FrozenRigid(&m),
-                &x0,
-                controls,
-                self.duration,
-                self.dt,
-                method,
-            )?
-        } else {
-            simulate(&m, &x0, controls, self.duration, self.dt, method)?
+            // The stepper a co-simulation host drives (the FMU): each step's controls held,
+            // sampled at its midpoint so that a switch on the grid falls on a step boundary.
+            let station = m.station(d.sensors.imu_x);
+            let mut sim = Simulator::new(&m, station, x0, [elevator(0.0), fer], self.dt)?;
+            let steps = (self.duration / self.dt + 1e-9).floor() as usize;
+            let mut traj = Trajectory {
+                time: vec![0.0],
+                states: vec![sim.state().x.clone()],
+                evaluations: 0,
+            };
+            for k in 0..steps {
+                let t = k as f64 * self.dt;
+                sim.set_controls([elevator(t + 0.5 * self.dt), fer])?;
+                sim.advance(self.dt)?;
+                traj.time.push((k + 1) as f64 * self.dt);
+                traj.states.push(sim.state().x.clone());
+            }
+            traj.evaluations = 4 * steps;
+            traj
         };
         let n = m.modes();
         let samples = traj

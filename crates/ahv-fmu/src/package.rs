@@ -1,0 +1,93 @@
+//! The `.fmu` archive (FMI 2.0.4 §2.3): `modelDescription.xml`, the binary as
+//! `binaries/linux64/ahv.so`, and in `resources/` the vehicle's canonical TOML and the export
+//! settings. Before anything is written, an instance is built from exactly those resources and
+//! trimmed at the start parameters, so an archive that is written is one that instantiates.
+
+use std::io::Write as _;
+
+use ahv::description::Description;
+
+use crate::description::{Facts, StartTrim, model_description};
+use crate::export::Export;
+use crate::instance::Instance;
+use crate::variables::{Quantity, table};
+
+/// Why an FMU could not be packaged.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PackageError {
+    /// The vehicle or the settings do not make a working unit (the reason names them).
+    Unit(String),
+    /// The archive could not be assembled.
+    Archive(String),
+}
+
+impl std::fmt::Display for PackageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PackageError::Unit(m) => write!(f, "{m}"),
+            PackageError::Archive(m) => write!(f, "the FMU archive: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for PackageError {}
+
+/// The archive's bytes for vehicle `d` (named `vehicle` in the description), `export`, and
+/// the compiled FMU library `binary` (the `ahv-fmu` cdylib for linux64).
+///
+/// # Errors
+/// [`PackageError::Unit`] when the resources do not instantiate or trim at the start
+/// parameters; [`PackageError::Archive`] for a failure of the ZIP writer.
+pub fn package(
+    d: &Description,
+    vehicle: &str,
+    export: &Export,
+    binary: &[u8],
+) -> Result<Vec<u8>, PackageError> {
+    let vehicle_toml = toml::to_string(d).map_err(|e| PackageError::Unit(e.to_string()))?;
+    let export_toml = toml::to_string(export).map_err(|e| PackageError::Unit(e.to_string()))?;
+    let mut instance =
+        Instance::new(&export.guid, &vehicle_toml, &export_toml).map_err(PackageError::Unit)?;
+    let facts = {
+        instance
+            .enter_initialization()
+            .map_err(|f| PackageError::Unit(f.message))?;
+        let vars = table(export.modes);
+        let mut read = |q: Quantity| {
+            let vr = vars
+                .iter()
+                .position(|v| v.quantity == q)
+                .unwrap_or(usize::MAX);
+            instance
+                .get_real(u32::try_from(vr).unwrap_or(u32::MAX))
+                .map_err(|f| PackageError::Unit(f.message))
+        };
+        let trim = StartTrim {
+            elevator: read(Quantity::TrimElevator)?,
+            fer: read(Quantity::TrimFer)?,
+        };
+        Facts {
+            vehicle: vehicle.to_string(),
+            trim,
+            limits: instance.control_limits(),
+            generation_tool: format!("ahv {}", env!("CARGO_PKG_VERSION")),
+        }
+    };
+    let xml = model_description(export, &facts);
+    let archive = |e: zip::result::ZipError| PackageError::Archive(e.to_string());
+    let io = |e: std::io::Error| PackageError::Archive(e.to_string());
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (name, bytes) in [
+        ("modelDescription.xml", xml.as_bytes()),
+        ("resources/vehicle.toml", vehicle_toml.as_bytes()),
+        ("resources/fmu.toml", export_toml.as_bytes()),
+        ("binaries/linux64/ahv.so", binary),
+    ] {
+        zip.start_file(name, options).map_err(archive)?;
+        zip.write_all(bytes).map_err(io)?;
+    }
+    Ok(zip.finish().map_err(archive)?.into_inner())
+}
