@@ -60,6 +60,7 @@ fn help_lists_every_command_with_one_line() {
         "sensitivity",
         "validate",
         "control",
+        "fmu",
         "vehicle",
         "geometry",
     ] {
@@ -143,6 +144,11 @@ fn bad_input_is_one_clear_line_and_exit_code_2() {
             &["control", "design", "--weights", "/no/such.toml"],
             "/no/such.toml",
         ),
+        (
+            &["fmu", "--out", "x.fmu", "--library", "/no/such.so"],
+            "/no/such.so",
+        ),
+        (&["fmu", "--out", "x.fmu", "--modes", "7"], "--modes 7"),
     ];
     let bad_vehicle = scratch("bad-vehicle.toml");
     let default = stdout(&["vehicle", "default"]);
@@ -150,7 +156,28 @@ fn bad_input_is_one_clear_line_and_exit_code_2() {
     let bad_stl = scratch("bad.stl");
     std::fs::write(&bad_stl, "solid broken\nfacet normal 0 0 1\n").unwrap();
     let (bad_vehicle, bad_stl) = (bad_vehicle.to_str().unwrap(), bad_stl.to_str().unwrap());
+    // Any ELF file passes the library check, so the trim's refusal is reached.
+    let elf = env!("CARGO_BIN_EXE_ahv");
+    let fmu = scratch("never.fmu");
+    let fmu = fmu.to_str().unwrap();
     let vehicle_cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["fmu", "--out", fmu, "--library", bad_stl], "ELF"),
+        (
+            vec!["fmu", "--out", fmu, "--library", elf, "--mach", "0.5"],
+            "Mach number = 0.5",
+        ),
+        (
+            vec![
+                "fmu",
+                "--out",
+                fmu,
+                "--library",
+                elf,
+                "--vehicle",
+                bad_vehicle,
+            ],
+            "X_2E",
+        ),
         (vec!["vehicle", "check", bad_vehicle], "body.X_2E = 0.2"),
         (
             vec!["vehicle", "check", "/no/such/file.toml"],
@@ -189,6 +216,10 @@ fn bad_input_is_one_clear_line_and_exit_code_2() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+    assert!(
+        !std::path::Path::new(fmu).exists(),
+        "a refused FMU is not written"
+    );
 }
 
 #[test]

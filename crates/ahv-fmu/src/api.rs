@@ -951,3 +951,25 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     let component = unsafe { component(c) };
     with(component, |_| DISCARD)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::resource_dir;
+
+    /// The URI forms of RFC 8089 that importers pass, percent-decoded.
+    #[test]
+    fn resource_uris() {
+        for (uri, path) in [
+            ("file:///tmp/a%20b/resources", "/tmp/a b/resources"),
+            ("file://localhost/tmp/r/", "/tmp/r/"),
+            ("file:/tmp/r", "/tmp/r"),
+            ("file:///tmp/100%", "/tmp/100%"),
+        ] {
+            assert_eq!(
+                resource_dir(uri).expect("a file URI"),
+                std::path::Path::new(path)
+            );
+        }
+        assert!(resource_dir("http://x/resources").is_err());
+    }
+}

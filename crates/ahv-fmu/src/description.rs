@@ -172,3 +172,53 @@ fn attributes(v: &Variable, e: &Export, f: &Facts) -> (Option<f64>, Option<(f64,
         _ => (None, None),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every variable once, in value-reference order; every output in `<Outputs>` and, with
+    /// the calculated parameters, in `<InitialUnknowns>`; feedthrough outputs depend on both
+    /// inputs, the states on none.
+    #[test]
+    fn structure_is_complete() {
+        let d = ahv::description::Description::default_vehicle();
+        let e = Export::new(&d, 2, true, 8.0, 25_000.0, 310.15, 0.01);
+        let f = Facts {
+            vehicle: "v & <w>".to_string(),
+            trim: StartTrim {
+                elevator: 0.05,
+                fer: 0.2,
+            },
+            limits: [(-0.3, 0.3), (0.0, 1.0)],
+            generation_tool: "ahv test".to_string(),
+        };
+        let x = model_description(&e, &f);
+        let vars = table(2);
+        assert_eq!(x.matches("<ScalarVariable ").count(), vars.len());
+        for (vr, v) in vars.iter().enumerate() {
+            assert!(x.contains(&format!(r#"name="{}" valueReference="{vr}""#, v.name)));
+        }
+        let outputs = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        let section = |tag: &str| {
+            let open = format!("<{tag}>");
+            let close = format!("</{tag}>");
+            x.split(&open)
+                .nth(1)
+                .and_then(|s| s.split(&close).next())
+                .unwrap_or("")
+                .to_string()
+        };
+        assert_eq!(section("Outputs").matches("<Unknown").count(), outputs);
+        assert_eq!(
+            section("InitialUnknowns").matches("<Unknown").count(),
+            outputs + 3
+        );
+        assert!(section("Outputs").contains(r#"dependencies="5 6""#));
+        assert!(x.contains("v &amp; &lt;w&gt;"));
+        assert!(x.contains(r#"min="-0.3" max="0.3" start="0.05""#));
+    }
+}

@@ -577,3 +577,128 @@ impl Saved {
 }
 
 const MAGIC: [u8; 8] = *b"ahvfmu1\0";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn export_files(viscous: bool) -> (Export, String, String) {
+        let d = Description::default_vehicle();
+        let e = Export::new(&d, 1, viscous, 8.0, 25_000.0, 310.15, 0.01);
+        let vehicle = toml::to_string(&d).expect("vehicle TOML");
+        let export = toml::to_string(&e).expect("export TOML");
+        (e, vehicle, export)
+    }
+
+    fn vr(q: Quantity) -> u32 {
+        table(1)
+            .iter()
+            .position(|v| v.quantity == q)
+            .expect("in the table") as u32
+    }
+
+    fn stepping() -> Instance {
+        let (e, vehicle, export) = export_files(false);
+        let mut i = Instance::new(&e.guid, &vehicle, &export).expect("instance");
+        i.setup(0.0).expect("setup");
+        i.enter_initialization().expect("enter");
+        i.exit_initialization().expect("exit");
+        i
+    }
+
+    /// The life of an instance: trimmed at the start parameters, the inputs at the trim,
+    /// level flight at 1 g, then a step that moves it.
+    #[test]
+    fn an_instance_trims_and_steps() {
+        let mut i = stepping();
+        let de0 = i.get_real(vr(Quantity::TrimElevator)).expect("trim δe");
+        assert_eq!(i.get_real(vr(Quantity::Elevator)).expect("δe"), de0);
+        let nz = i.get_real(vr(Quantity::ImuNormalLoad)).expect("n_z");
+        assert!((nz - 1.0).abs() < 1e-6, "{nz}");
+        let mach = i.get_real(vr(Quantity::Mach)).expect("Mach");
+        assert!((mach - 8.0).abs() < 1e-9, "{mach}");
+        i.set_real(vr(Quantity::Elevator), de0 + 0.02).expect("δe");
+        let a0 = i.get_real(vr(Quantity::Alpha)).expect("α");
+        i.do_step(0.0, 0.1).expect("step");
+        assert_ne!(i.get_real(vr(Quantity::Alpha)).expect("α"), a0);
+        assert_eq!(i.last_successful_time(), 0.1);
+    }
+
+    /// Calls out of order, values out of range and unknown references are refused with the
+    /// name, value and limit; the instance is unchanged.
+    #[test]
+    fn refusals_name_what_and_why() {
+        let (e, vehicle, export) = export_files(false);
+        let mut i = Instance::new(&e.guid, &vehicle, &export).expect("instance");
+        let msg = |o: Outcome| o.expect_err("refused").message;
+        assert!(msg(i.do_step(0.0, 0.1)).contains("after fmi2ExitInitializationMode"));
+        assert!(msg(i.set_real(vr(Quantity::Elevator), 1.0)).contains("delta_e = 1"));
+        assert!(msg(i.set_real(vr(Quantity::Fer), f64::NAN)).contains("not finite"));
+        assert!(msg(i.set_real(vr(Quantity::Speed), 1.0)).contains("cannot be set"));
+        assert!(msg(i.set_real(500, 1.0)).contains("value reference 500"));
+        assert!(
+            i.get_real(vr(Quantity::Speed)).is_err(),
+            "no state before the trim"
+        );
+        i.set_real(vr(Quantity::TrimMach), 0.5)
+            .expect("a parameter may be set");
+        i.enter_initialization().expect("enter");
+        assert!(msg(i.exit_initialization()).contains("trim.Mach = 0.5"));
+        let mut i = stepping();
+        assert!(msg(i.set_real(vr(Quantity::TrimMach), 7.0)).contains("fixed parameter"));
+        assert!(msg(i.do_step(0.5, 0.1)).contains("communication point"));
+        assert!(msg(i.do_step(0.0, -0.1)).contains("must be > 0"));
+    }
+
+    /// The resources must be this export's and a valid vehicle.
+    #[test]
+    fn foreign_or_bad_resources_are_refused() {
+        let (e, vehicle, export) = export_files(false);
+        let err = Instance::new("{x}", &vehicle, &export).expect_err("GUID");
+        assert!(err.contains("GUID"), "{err}");
+        let bad = vehicle.replace("L = 30.48", "L = -1.0");
+        let err = Instance::new(&e.guid, &bad, &export).expect_err("vehicle");
+        assert!(
+            err.contains("vehicle.toml") && err.contains("body.L"),
+            "{err}"
+        );
+        let err = Instance::new(&e.guid, &vehicle, "modes = ").expect_err("settings");
+        assert!(err.contains("fmu.toml"), "{err}");
+    }
+
+    /// A saved state, also through its bytes, replays a step bit for bit; garbage bytes are
+    /// refused.
+    #[test]
+    fn saved_states_replay_bit_for_bit() {
+        let mut i = stepping();
+        let de0 = i.get_real(vr(Quantity::TrimElevator)).expect("trim δe");
+        i.set_real(vr(Quantity::Elevator), de0 - 0.03).expect("δe");
+        let saved = i.save();
+        i.do_step(0.0, 0.05).expect("step");
+        let first: Vec<f64> = (9..28).map(|r| i.get_real(r).expect("output")).collect();
+        let bytes = saved.to_bytes();
+        let back = Saved::from_bytes(&bytes).expect("bytes");
+        assert_eq!(back, saved);
+        i.restore(&back).expect("restore");
+        i.do_step(0.0, 0.05).expect("step");
+        let again: Vec<f64> = (9..28).map(|r| i.get_real(r).expect("output")).collect();
+        assert_eq!(first, again);
+        for bad in [&bytes[..bytes.len() - 1], b"ahvfmu1\0\x09", &[][..]] {
+            assert!(Saved::from_bytes(bad).is_err());
+        }
+    }
+
+    /// Reset returns to the start parameters and the instantiated phase.
+    #[test]
+    fn reset_starts_over() {
+        let mut i = stepping();
+        i.do_step(0.0, 0.05).expect("step");
+        i.reset();
+        assert_eq!(i.phase(), Phase::Instantiated);
+        assert_eq!(i.get_real(vr(Quantity::TrimMach)).expect("Mach"), 8.0);
+        i.setup(0.0).expect("setup");
+        i.enter_initialization().expect("enter");
+        i.exit_initialization().expect("exit");
+        i.do_step(0.0, 0.05).expect("step");
+    }
+}

@@ -91,3 +91,39 @@ pub fn package(
     }
     Ok(zip.finish().map_err(archive)?.into_inner())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Read as _;
+
+    /// The archive holds the four files at their FMI paths, the resources read back as the
+    /// vehicle and the export, and a unit that cannot trim is not packaged.
+    #[test]
+    fn archive_layout_and_refusal() {
+        let d = Description::default_vehicle();
+        let e = Export::new(&d, 1, false, 8.0, 25_000.0, 310.15, 0.01);
+        let bytes = package(&d, "default", &e, b"\x7fELF binary").expect("packaged");
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).expect("a ZIP");
+        let mut read = |name: &str| {
+            let mut s = Vec::new();
+            zip.by_name(name)
+                .expect(name)
+                .read_to_end(&mut s)
+                .expect("read");
+            s
+        };
+        assert_eq!(read("binaries/linux64/ahv.so"), b"\x7fELF binary");
+        let vehicle = String::from_utf8(read("resources/vehicle.toml")).expect("UTF-8");
+        assert_eq!(Description::from_toml(&vehicle).expect("vehicle"), d);
+        let export: Export =
+            toml::from_str(&String::from_utf8(read("resources/fmu.toml")).expect("UTF-8"))
+                .expect("export");
+        assert_eq!(export, e);
+        let xml = String::from_utf8(read("modelDescription.xml")).expect("UTF-8");
+        assert!(xml.contains(&e.guid));
+        let far = Export::new(&d, 1, false, 0.5, 25_000.0, 310.15, 0.01);
+        let err = package(&d, "default", &far, b"\x7fELF").expect_err("no trim");
+        assert!(err.to_string().contains("Mach number = 0.5"), "{err}");
+    }
+}
