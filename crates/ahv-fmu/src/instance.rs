@@ -306,10 +306,12 @@ impl Instance {
                     _ => 3,
                 }]);
             }
-            Causality::Input if self.running.is_none() && self.phase == Phase::Instantiated => {
-                // Before the trim: the value set, else the start value (the export's trim)
-                // is the importer's to know.
-                return Ok(self.inputs[usize::from(quantity == Quantity::Fer)]);
+            Causality::Input if self.phase == Phase::Instantiated => {
+                // Before the trim an input unset is the trim's value, not yet known.
+                let i = usize::from(quantity == Quantity::Fer);
+                if self.inputs_set[i] {
+                    return Ok(self.inputs[i]);
+                }
             }
             _ => {}
         }

@@ -680,7 +680,8 @@ impl Model for Vehicle {
     /// The forces of [`Vehicle::forces`] and the engine's C_T.
     fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Result<crate::model::FlightOutputs> {
         use crate::model::index::{H, V};
-        let f = self.forces(x, u)?;
+        // The kernel's path, as the simulation that asks for these outputs uses.
+        let f = self.forces_with(x, u, true)?;
         let air = crate::atmosphere::us76(x[H])?;
         Ok(crate::model::FlightOutputs {
             mach: x[V] / air.speed_of_sound,
