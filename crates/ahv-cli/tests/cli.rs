@@ -158,10 +158,17 @@ fn bad_input_is_one_clear_line_and_exit_code_2() {
     let (bad_vehicle, bad_stl) = (bad_vehicle.to_str().unwrap(), bad_stl.to_str().unwrap());
     // Any ELF file passes the library check, so the trim's refusal is reached.
     let elf = env!("CARGO_BIN_EXE_ahv");
+    let stale = scratch("stale.so");
+    std::fs::write(&stale, b"\x7fELF ahv-fmu-build:0000").unwrap();
+    let stale = stale.to_str().unwrap();
     let fmu = scratch("never.fmu");
     let fmu = fmu.to_str().unwrap();
     let vehicle_cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["fmu", "--out", fmu, "--library", bad_stl], "ELF"),
+        (
+            vec!["fmu", "--out", fmu, "--library", stale],
+            "not built from these sources",
+        ),
         (
             vec!["fmu", "--out", fmu, "--library", elf, "--mach", "0.5"],
             "Mach number = 0.5",

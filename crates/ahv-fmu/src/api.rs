@@ -15,6 +15,7 @@ type Fmi2FmuState = *mut c_void;
 type Fmi2Boolean = c_int;
 
 const OK: Fmi2Status = 0;
+const WARNING: Fmi2Status = 1;
 const DISCARD: Fmi2Status = 2;
 const ERROR: Fmi2Status = 3;
 const FATAL: Fmi2Status = 4;
@@ -58,7 +59,9 @@ fn log(logger: Logger, environment: *mut c_void, name: &CStr, status: Fmi2Status
     let Some(logger) = logger else { return };
     let category: &CStr = match status {
         OK => c"logEvents",
+        WARNING => c"logStatusWarning",
         DISCARD => c"logStatusDiscard",
+        FATAL => c"logStatusFatal",
         _ => c"logStatusError",
     };
     let message = c_string(message);
@@ -181,10 +184,13 @@ unsafe fn text(p: *const c_char) -> Option<String> {
 /// percent-decoded.
 fn resource_dir(uri: &str) -> Result<std::path::PathBuf, String> {
     let path = uri
-        .strip_prefix("file://localhost")
-        .or_else(|| uri.strip_prefix("file://"))
-        .or_else(|| uri.strip_prefix("file:"))
-        .ok_or_else(|| format!("resource location '{uri}' is not a file: URI"))?;
+        .strip_prefix("file://localhost/")
+        .or_else(|| uri.strip_prefix("file:///"))
+        .or_else(|| uri.strip_prefix("file:/").filter(|p| !p.starts_with('/')))
+        .map(|p| format!("/{p}"))
+        .ok_or_else(|| {
+            format!("resource location '{uri}' is not a local file: URI (file:///path)")
+        })?;
     let bytes = path.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -221,6 +227,22 @@ fn read_resource(dir: &std::path::Path, name: &str) -> Result<String, String> {
     }
     Ok(text)
 }
+
+const fn marker() -> [u8; crate::BUILD_MARKER.len()] {
+    let b = crate::BUILD_MARKER.as_bytes();
+    let mut out = [0u8; crate::BUILD_MARKER.len()];
+    let mut i = 0;
+    while i < b.len() {
+        out[i] = b[i];
+        i += 1;
+    }
+    out
+}
+
+/// The build marker, exported so that it stays in the library whatever the linker keeps:
+/// `ahv fmu` finds it in the bytes it packages.
+#[unsafe(no_mangle)]
+pub static AHV_FMU_BUILD: [u8; crate::BUILD_MARKER.len()] = marker();
 
 /// `fmi2GetTypesPlatform`.
 #[unsafe(no_mangle)]
@@ -442,7 +464,13 @@ pub unsafe extern "C" fn fmi2GetReal(
                 Err(f) => return comp.finish(Err(f)),
             }
         }
-        OK
+        match comp.instance.take_warning() {
+            Some(w) => {
+                comp.log(WARNING, &w);
+                WARNING
+            }
+            None => OK,
+        }
     })
 }
 
@@ -634,31 +662,28 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
     })
 }
 
-/// `fmi2FreeFMUstate`.
+/// `fmi2FreeFMUstate`: frees the state whatever the component's condition (a state owns
+/// nothing of its instance).
 ///
 /// # Safety
-/// `c` as for [`fmi2FreeInstance`]; `state` points to null or to a state from
-/// [`fmi2GetFMUstate`], freed once.
+/// `state` points to null or to a state from [`fmi2GetFMUstate`], freed once.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
-    c: Fmi2Component,
+    _c: Fmi2Component,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    // SAFETY: `c` is as the FMI contract (and this function's safety section) says.
-    let component = unsafe { component(c) };
-    with(component, |_| {
-        if state.is_null() {
-            return OK;
-        }
-        // SAFETY: the contract: `state` is a valid place for an fmi2FMUstate.
-        let slot = unsafe { &mut *state };
-        if !slot.is_null() {
-            // SAFETY: a state made by fmi2GetFMUstate with `Box::into_raw`, freed once.
-            drop(unsafe { Box::from_raw(slot.cast::<Saved>()) });
-            *slot = std::ptr::null_mut();
-        }
-        OK
-    })
+    if state.is_null() {
+        return OK;
+    }
+    // SAFETY: the contract: `state` is a valid place for an fmi2FMUstate.
+    let slot = unsafe { &mut *state };
+    if !slot.is_null() {
+        // SAFETY: a state made by fmi2GetFMUstate with `Box::into_raw`, freed once.
+        let saved = unsafe { Box::from_raw(slot.cast::<Saved>()) };
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(saved)));
+        *slot = std::ptr::null_mut();
+    }
+    OK
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -709,14 +734,14 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         let Some(out) = (unsafe { slice_mut(bytes.cast::<u8>(), size) }) else {
             return comp.finish(Err(null_array()));
         };
-        if out.len() != data.len() {
+        if out.len() < data.len() {
             comp.log(
                 ERROR,
                 &format!("serialised state is {} bytes, {size} given", data.len()),
             );
             return ERROR;
         }
-        out.copy_from_slice(&data);
+        out[..data.len()].copy_from_slice(&data);
         OK
     })
 }
@@ -970,6 +995,8 @@ mod tests {
                 std::path::Path::new(path)
             );
         }
-        assert!(resource_dir("http://x/resources").is_err());
+        for remote in ["http://x/resources", "file://host/tmp/r", "file:relative"] {
+            assert!(resource_dir(remote).is_err(), "{remote}");
+        }
     }
 }

@@ -81,8 +81,10 @@ pub fn model_description(export: &Export, facts: &Facts) -> String {
     <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
   </UnitDefinitions>
   <LogCategories>
+    <Category name="logStatusWarning" description="an output given from an earlier time: the model has no value at the current state and inputs"/>
     <Category name="logStatusError" description="a refused call, with the quantity, value and limit"/>
     <Category name="logStatusDiscard" description="a step stopped early: unstart, choke or leaving the envelope"/>
+    <Category name="logStatusFatal" description="an internal error: the instance cannot be used"/>
     <Category name="logEvents" description="initialisation: the trim found"/>
   </LogCategories>
 "#;

@@ -6,11 +6,15 @@
 use ahv::description::Description;
 use ahv::model::{Model, TrimSettings};
 use ahv::study::AnyModel;
-use ahv::study::simulator::{Readout, Simulator, SimulatorState};
+use ahv::study::simulator::{Loads, Readout, Simulator, SimulatorState};
 use ahv::trim::{Trim, trim};
 
 use crate::export::Export;
 use crate::variables::{Causality, Quantity, Variable, table};
+
+/// Most RK4 sub-steps one `fmi2DoStep` may take (1 000 s of flight at the default 10 ms):
+/// the work of a call is bounded before it starts.
+pub const MAX_SUB_STEPS: f64 = 1e5;
 
 /// How a call ended, as FMI counts it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,10 +41,14 @@ pub struct Failure {
 pub type Outcome<T = ()> = Result<T, Failure>;
 
 fn error<T>(message: impl Into<String>) -> Outcome<T> {
-    Err(Failure {
+    Err(fail(message))
+}
+
+fn fail(message: impl Into<String>) -> Failure {
+    Failure {
         status: Status::Error,
         message: message.into(),
-    })
+    }
 }
 
 /// Where the instance is in its life.
@@ -58,10 +66,15 @@ pub enum Phase {
     Terminated,
 }
 
-/// What `fmi2GetFMUstate` saves: enough to roll back a step bit for bit.
+/// What `fmi2GetFMUstate` saves: everything that decides the next step, so a restore
+/// replays it bit for bit — also onto an instance that was reset or has other parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Saved {
+    guid: String,
     phase: Phase,
+    parameters: [f64; 4],
+    start_time: f64,
+    last_successful_time: f64,
     inputs: [f64; 2],
     inputs_set: [bool; 2],
     sim: Option<SimulatorState>,
@@ -84,8 +97,8 @@ pub struct Instance {
     description: Description,
     variables: Vec<Variable>,
     limits: TrimSettings,
-    /// The model built at instantiation (its structural temperature), kept for the trim
-    /// while the parameter is unchanged.
+    /// A model not in use by a [`Running`] (built at instantiation), with its structural
+    /// temperature, kept for the next trim.
     model: Option<(f64, AnyModel)>,
     parameters: [f64; 4],
     inputs: [f64; 2],
@@ -94,7 +107,21 @@ pub struct Instance {
     start_time: f64,
     running: Option<Running>,
     readout: Option<Readout>,
+    loads: Option<Loads>,
+    /// The last loads computed, and when: what an output that needs the model reports, with
+    /// a warning, where the model has no value at the current state and inputs.
+    last_loads: Option<(f64, Loads)>,
+    warning: Option<String>,
     last_successful_time: f64,
+}
+
+fn parameter_index(q: Quantity) -> usize {
+    match q {
+        Quantity::TrimMach => 0,
+        Quantity::TrimAltitude => 1,
+        Quantity::StructureTemperature => 2,
+        _ => 3,
+    }
 }
 
 impl Instance {
@@ -144,6 +171,9 @@ impl Instance {
             start_time: 0.0,
             running: None,
             readout: None,
+            loads: None,
+            last_loads: None,
+            warning: None,
             last_successful_time: 0.0,
         })
     }
@@ -156,6 +186,11 @@ impl Instance {
     /// The phase.
     pub fn phase(&self) -> Phase {
         self.phase
+    }
+
+    /// A warning the last call left (an output reported from an earlier time), taken.
+    pub fn take_warning(&mut self) -> Option<String> {
+        self.warning.take()
     }
 
     /// `fmi2SetupExperiment`: the start time.
@@ -191,51 +226,74 @@ impl Instance {
         Ok(())
     }
 
-    /// Builds the running vehicle for the current parameters and inputs.
+    /// A running vehicle for parameters `p`: the trim there, the inputs (those not set at the
+    /// trim's values), the time `start`. The instance is unchanged but for its spare model.
+    fn build(
+        &mut self,
+        p: [f64; 4],
+        inputs: [f64; 2],
+        set: [bool; 2],
+        start: f64,
+    ) -> Outcome<Running> {
+        let [mach, altitude, kelvin, step] = p;
+        if !(1e-9..=1.0).contains(&step) {
+            return error(format!("step = {step} s is outside [1e-9, 1] s"));
+        }
+        let model = match self.model.take() {
+            Some((t, m)) if t == kelvin => m,
+            other => {
+                self.model = other;
+                AnyModel::new(&self.description, &self.export.physics(kelvin))
+                    .map_err(|e| fail(format!("structure_temperature = {kelvin} K: {e}")))?
+            }
+        };
+        let t = match trim(&model, mach, altitude) {
+            Ok(t) => t,
+            Err(e) => {
+                self.model = Some((kelvin, model));
+                return error(format!(
+                    "no trim at trim.Mach = {mach}, trim.altitude = {altitude} m: {e}"
+                ));
+            }
+        };
+        let u = [
+            if set[0] { inputs[0] } else { t.elevator },
+            if set[1] { inputs[1] } else { t.fer },
+        ];
+        let station = model.station(self.description.sensors.imu_x);
+        let mut sim = Simulator::new(model, station, t.state.clone(), u, step)
+            .map_err(|e| fail(e.to_string()))?;
+        let mut s = sim.state().clone();
+        s.time = start;
+        sim.restore(s).map_err(|e| fail(e.to_string()))?;
+        Ok(Running {
+            trim: t,
+            sim,
+            parameters: p,
+        })
+    }
+
+    /// The running vehicle for the current parameters and inputs, trimmed if not yet.
     fn initialise(&mut self) -> Outcome<&mut Running> {
         let p = self.parameters;
         if self.running.as_ref().is_none_or(|r| r.parameters != p) {
-            let [mach, altitude, kelvin, step] = p;
-            let model = match self.model.take() {
-                Some((t, m)) if t == kelvin => m,
-                _ => AnyModel::new(&self.description, &self.export.physics(kelvin))
-                    .map_err(|e| fail(format!("structure_temperature = {kelvin} K: {e}")))?,
-            };
-            let t = trim(&model, mach, altitude).map_err(|e| {
-                fail(format!(
-                    "no trim at trim.Mach = {mach}, trim.altitude = {altitude} m: {e}"
-                ))
-            })?;
-            let u = [
-                if self.inputs_set[0] {
-                    self.inputs[0]
-                } else {
-                    t.elevator
-                },
-                if self.inputs_set[1] {
-                    self.inputs[1]
-                } else {
-                    t.fer
-                },
-            ];
-            let station = model.station(self.description.sensors.imu_x);
-            let mut sim = Simulator::new(model, station, t.state.clone(), u, step)
-                .map_err(|e| fail(e.to_string()))?;
-            let mut s = sim.state().clone();
-            s.time = self.start_time;
-            sim.restore(s).map_err(|e| fail(e.to_string()))?;
-            self.inputs = u;
-            self.readout = None;
-            self.running = Some(Running {
-                trim: t,
-                sim,
-                parameters: p,
-            });
+            if let Some(old) = self.running.take() {
+                self.model = Some((old.parameters[2], old.sim.into_model()));
+            }
+            let r = self.build(p, self.inputs, self.inputs_set, self.start_time)?;
+            self.inputs = r.sim.state().controls;
+            self.forget_outputs();
+            self.running = Some(r);
         }
         match self.running.as_mut() {
             Some(r) => Ok(r),
             None => error("the vehicle is not initialised (a defect)"),
         }
+    }
+
+    fn forget_outputs(&mut self) {
+        self.readout = None;
+        self.loads = None;
     }
 
     /// `fmi2SetReal` of value reference `vr`.
@@ -255,13 +313,7 @@ impl Instance {
                          fmi2ExitInitializationMode"
                     ));
                 }
-                let i = match q {
-                    Quantity::TrimMach => 0,
-                    Quantity::TrimAltitude => 1,
-                    Quantity::StructureTemperature => 2,
-                    _ => 3,
-                };
-                self.parameters[i] = value;
+                self.parameters[parameter_index(q)] = value;
                 Ok(())
             }
             (Causality::Input, q) => {
@@ -272,17 +324,17 @@ impl Instance {
                         "{name} = {value} is outside the vehicle's limits [{lo}, {hi}]"
                     ));
                 }
-                if matches!(self.phase, Phase::Terminated) {
+                if self.phase == Phase::Terminated {
                     return error(format!("{name}: the instance is terminated"));
+                }
+                if let Some(r) = self.running.as_mut() {
+                    let mut u = r.sim.state().controls;
+                    u[i] = value;
+                    r.sim.set_controls(u).map_err(|e| fail(e.to_string()))?;
+                    self.loads = None;
                 }
                 self.inputs[i] = value;
                 self.inputs_set[i] = true;
-                if let Some(r) = self.running.as_mut() {
-                    r.sim
-                        .set_controls(self.inputs)
-                        .map_err(|e| fail(e.to_string()))?;
-                    self.readout = None;
-                }
                 Ok(())
             }
             _ => error(format!(
@@ -298,14 +350,7 @@ impl Instance {
         };
         let (quantity, name) = (v.quantity, v.name.clone());
         match v.causality {
-            Causality::Parameter => {
-                return Ok(self.parameters[match quantity {
-                    Quantity::TrimMach => 0,
-                    Quantity::TrimAltitude => 1,
-                    Quantity::StructureTemperature => 2,
-                    _ => 3,
-                }]);
-            }
+            Causality::Parameter => return Ok(self.parameters[parameter_index(quantity)]),
             Causality::Input if self.phase == Phase::Instantiated => {
                 // Before the trim an input unset is the trim's value, not yet known.
                 let i = usize::from(quantity == Quantity::Fer);
@@ -324,51 +369,87 @@ impl Instance {
         let r = self.initialise()?;
         let x = &r.sim.state().x;
         let n = x.len().saturating_sub(5) / 2;
-        let state = |i: usize| x[i];
         let value = match quantity {
             Quantity::Elevator => r.sim.state().controls[0],
             Quantity::Fer => r.sim.state().controls[1],
             Quantity::TrimAlpha => r.trim.alpha,
             Quantity::TrimElevator => r.trim.elevator,
             Quantity::TrimFer => r.trim.fer,
-            Quantity::Speed => state(0),
-            Quantity::Alpha => state(1),
-            Quantity::PitchRate => state(2),
-            Quantity::Pitch => state(3),
-            Quantity::Altitude => state(4),
-            Quantity::Gamma => state(3) - state(1),
-            Quantity::Eta(i) => state(5 + i),
-            Quantity::EtaDot(i) => state(5 + n + i),
-            _ => {
+            Quantity::Speed => x[0],
+            Quantity::Alpha => x[1],
+            Quantity::PitchRate => x[2],
+            Quantity::Pitch => x[3],
+            Quantity::Altitude => x[4],
+            Quantity::Eta(i) => x[5 + i],
+            Quantity::EtaDot(i) => x[5 + n + i],
+            q if q.feedthrough() => {
+                let l = self.current_loads(&name)?;
+                match q {
+                    Quantity::ImuNormalLoad => l.normal_acceleration_g,
+                    Quantity::ThrustCoefficient => l.flight.thrust_coefficient,
+                    Quantity::LiftToDrag => l.flight.lift_to_drag,
+                    Quantity::Thrust => l.flight.thrust,
+                    Quantity::Lift => l.flight.lift,
+                    _ => l.flight.drag,
+                }
+            }
+            q => {
                 if self.readout.is_none() {
                     let Some(r) = self.running.as_ref() else {
                         return error("the vehicle is not initialised (a defect)");
                     };
-                    let readout = r.sim.readout().map_err(|e| {
-                        fail(format!("outputs at t = {} s: {e}", r.sim.state().time))
-                    })?;
-                    self.readout = Some(readout);
+                    let time = r.sim.state().time;
+                    let o = r
+                        .sim
+                        .readout()
+                        .map_err(|e| fail(format!("{name} at t = {time} s: {e}")))?;
+                    self.readout = Some(o);
                 }
                 let Some(o) = self.readout.as_ref() else {
                     return error("no readout (a defect)");
                 };
-                match quantity {
+                match q {
+                    Quantity::Gamma => o.gamma,
                     Quantity::ImuAlpha => o.measured[1],
                     Quantity::ImuPitchRate => o.measured[2],
                     Quantity::ImuPitch => o.measured[3],
-                    Quantity::ImuNormalLoad => o.normal_acceleration_g,
-                    Quantity::Mach => o.flight.mach,
-                    Quantity::DynamicPressure => o.flight.dynamic_pressure,
-                    Quantity::ThrustCoefficient => o.flight.thrust_coefficient,
-                    Quantity::LiftToDrag => o.flight.lift_to_drag,
-                    Quantity::Thrust => o.flight.thrust,
-                    Quantity::Lift => o.flight.lift,
-                    Quantity::Drag => o.flight.drag,
+                    Quantity::Mach => o.mach,
+                    Quantity::DynamicPressure => o.dynamic_pressure,
                     _ => return error(format!("{name} has no value (a defect)")),
                 }
             }
         };
         Ok(value)
+    }
+
+    /// The loads at the state and the held inputs; where the model has none there (an input
+    /// just set that chokes the engine, the state a step stopped at), the last ones computed,
+    /// with a warning naming their time and why.
+    fn current_loads(&mut self, name: &str) -> Outcome<Loads> {
+        if let Some(l) = self.loads {
+            return Ok(l);
+        }
+        let Some(r) = self.running.as_ref() else {
+            return error("the vehicle is not initialised (a defect)");
+        };
+        let time = r.sim.state().time;
+        match r.sim.loads() {
+            Ok(l) => {
+                self.loads = Some(l);
+                self.last_loads = Some((time, l));
+                Ok(l)
+            }
+            Err(e) => match self.last_loads {
+                Some((t, l)) => {
+                    self.warning = Some(format!(
+                        "{name} at t = {time} s: {e}; the value given is the last computed, at \
+                         t = {t} s"
+                    ));
+                    Ok(l)
+                }
+                None => error(format!("{name} at t = {time} s: {e}")),
+            },
+        }
     }
 
     /// `fmi2DoStep` from `time` by `step` (s).
@@ -382,6 +463,7 @@ impl Instance {
                     self.last_successful_time
                 ));
             }
+            Phase::Terminated => return error("the instance is terminated (fmi2Terminate)"),
             _ => return error("fmi2DoStep is allowed only after fmi2ExitInitializationMode"),
         }
         let Some(r) = self.running.as_mut() else {
@@ -396,7 +478,16 @@ impl Instance {
         if !(step.is_finite() && step > 0.0) {
             return error(format!("communication step {step} s must be > 0"));
         }
+        let sub_steps = step / r.sim.step();
+        if sub_steps > MAX_SUB_STEPS {
+            return error(format!(
+                "communication step {step} s needs {sub_steps:.0} sub-steps of {} s, more than \
+                 {MAX_SUB_STEPS}: shorten it",
+                r.sim.step()
+            ));
+        }
         self.readout = None;
+        self.loads = None;
         let result = r.sim.advance(step);
         match result {
             Ok(()) => {
@@ -421,8 +512,11 @@ impl Instance {
         }
     }
 
-    /// `fmi2Terminate`.
+    /// `fmi2Terminate`: after the initialisation only.
     pub fn terminate(&mut self) -> Outcome {
+        if !matches!(self.phase, Phase::Stepping | Phase::Discarded) {
+            return error("fmi2Terminate is allowed only after fmi2ExitInitializationMode");
+        }
         self.phase = Phase::Terminated;
         Ok(())
     }
@@ -441,11 +535,11 @@ impl Instance {
         self.start_time = 0.0;
         self.last_successful_time = 0.0;
         if let Some(r) = self.running.take() {
-            let kelvin = r.parameters[2];
-            let Running { sim, .. } = r;
-            self.model = Some((kelvin, sim.into_model()));
+            self.model = Some((r.parameters[2], r.sim.into_model()));
         }
-        self.readout = None;
+        self.forget_outputs();
+        self.last_loads = None;
+        self.warning = None;
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
@@ -461,53 +555,107 @@ impl Instance {
     /// `fmi2GetFMUstate`.
     pub fn save(&self) -> Saved {
         Saved {
+            guid: self.export.guid.clone(),
             phase: self.phase,
+            parameters: self.parameters,
+            start_time: self.start_time,
+            last_successful_time: self.last_successful_time,
             inputs: self.inputs,
             inputs_set: self.inputs_set,
             sim: self.running.as_ref().map(|r| r.sim.state().clone()),
         }
     }
 
-    /// `fmi2SetFMUstate`.
+    /// `fmi2SetFMUstate`: any saved state of this FMU, in any phase; a state with other
+    /// parameters re-trims for them. A state that is not one this FMU could have saved
+    /// (another GUID, an inconsistent phase, inputs outside the limits) is refused and the
+    /// instance left unchanged.
     pub fn restore(&mut self, s: &Saved) -> Outcome {
-        match (&s.sim, self.running.as_mut()) {
-            (Some(state), Some(r)) => r
-                .sim
-                .restore(state.clone())
-                .map_err(|e| fail(format!("the saved state: {e}")))?,
-            (None, None) => {}
-            _ => {
-                return error(
-                    "the saved state is of another phase (before or after the initialisation)",
-                );
+        if s.guid != self.export.guid {
+            return error(format!(
+                "the saved state is of another FMU (GUID {}, this is {})",
+                s.guid, self.export.guid
+            ));
+        }
+        let consistent = match s.phase {
+            Phase::Instantiated => s.sim.is_none(),
+            Phase::Initialization => true,
+            Phase::Stepping | Phase::Discarded | Phase::Terminated => s.sim.is_some(),
+        };
+        if !consistent {
+            return error(
+                "the saved state is inconsistent: its phase and its vehicle state disagree",
+            );
+        }
+        if !(s.start_time.is_finite()
+            && s.last_successful_time.is_finite()
+            && s.parameters.iter().all(|p| p.is_finite()))
+        {
+            return error("the saved state has a non-finite time or parameter");
+        }
+        let limits = self.control_limits();
+        for (i, (&u, &set)) in s.inputs.iter().zip(&s.inputs_set).enumerate() {
+            let (lo, hi) = limits[i];
+            if (set || s.sim.is_some()) && !(lo..=hi).contains(&u) {
+                return error(format!(
+                    "the saved state's input {} = {u} is outside the limits [{lo}, {hi}]",
+                    ["delta_e", "delta_T"][i]
+                ));
             }
         }
-        self.phase = match s.phase {
-            Phase::Discarded => Phase::Stepping,
-            p => p,
-        };
-        if let Some(st) = &s.sim {
-            self.last_successful_time = st.time;
+        match &s.sim {
+            Some(st) if st.controls != s.inputs => {
+                return error(
+                    "the saved state is inconsistent: its inputs and held controls differ",
+                );
+            }
+            Some(st) => {
+                let same = self
+                    .running
+                    .as_ref()
+                    .is_some_and(|r| r.parameters == s.parameters);
+                if same {
+                    if let Some(r) = self.running.as_mut() {
+                        r.sim
+                            .restore(st.clone())
+                            .map_err(|e| fail(format!("the saved state: {e}")))?;
+                    }
+                } else {
+                    let mut r = self.build(s.parameters, s.inputs, [true; 2], s.start_time)?;
+                    r.sim
+                        .restore(st.clone())
+                        .map_err(|e| fail(format!("the saved state: {e}")))?;
+                    if let Some(old) = self.running.replace(r) {
+                        self.model = Some((old.parameters[2], old.sim.into_model()));
+                    }
+                }
+            }
+            None => {
+                if let Some(old) = self.running.take() {
+                    self.model = Some((old.parameters[2], old.sim.into_model()));
+                }
+            }
         }
+        self.phase = s.phase;
+        self.parameters = s.parameters;
+        self.start_time = s.start_time;
+        self.last_successful_time = s.last_successful_time;
         self.inputs = s.inputs;
         self.inputs_set = s.inputs_set;
-        self.readout = None;
+        self.forget_outputs();
+        self.last_loads = None;
         Ok(())
     }
 }
 
-fn fail(message: String) -> Failure {
-    Failure {
-        status: Status::Error,
-        message,
-    }
-}
-
 impl Saved {
-    /// The state as bytes (`fmi2SerializeFMUstate`): a magic, the phase and flags, then
-    /// little-endian f64s.
+    /// The state as bytes (`fmi2SerializeFMUstate`): a magic, the GUID, the phase and flags,
+    /// then little-endian f64s.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut b = MAGIC.to_vec();
+        let guid = self.guid.as_bytes();
+        b.extend_from_slice(&(guid.len() as u64).to_le_bytes());
+        b.extend_from_slice(guid);
         b.push(match self.phase {
             Phase::Instantiated => 0,
             Phase::Initialization => 1,
@@ -516,7 +664,9 @@ impl Saved {
             Phase::Terminated => 4,
         });
         b.push(u8::from(self.inputs_set[0]) | (u8::from(self.inputs_set[1]) << 1));
-        let mut reals = self.inputs.to_vec();
+        let mut reals = self.parameters.to_vec();
+        reals.extend_from_slice(&[self.start_time, self.last_successful_time]);
+        reals.extend_from_slice(&self.inputs);
         if let Some(s) = &self.sim {
             b.push(1);
             reals.push(s.time);
@@ -532,19 +682,26 @@ impl Saved {
         b
     }
 
-    /// The state back from [`Saved::to_bytes`].
+    /// The state back from [`Saved::to_bytes`] (checked again by [`Instance::restore`]).
     ///
     /// # Errors
-    /// Bytes that are not a serialised state of this FMU.
+    /// Bytes that are not a serialised state of an ahv FMU.
     pub fn from_bytes(b: &[u8]) -> Result<Saved, String> {
         let bad = || "the bytes are not a serialised ahv FMU state".to_string();
         let rest = b.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
+        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
+        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
+        if len > 256 || len > rest.len() {
+            return Err(bad());
+        }
+        let (guid, rest) = rest.split_at(len);
+        let guid = String::from_utf8(guid.to_vec()).map_err(|_| bad())?;
         let [phase, flags, has_sim, rest @ ..] = rest else {
             return Err(bad());
         };
         let (count, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
         let count = u64::from_le_bytes(*count);
-        if count as usize != rest.len() / 8 || rest.len() % 8 != 0 {
+        if rest.len() % 8 != 0 || count != (rest.len() / 8) as u64 {
             return Err(bad());
         }
         let reals: Vec<f64> = rest
@@ -559,7 +716,7 @@ impl Saved {
             4 => Phase::Terminated,
             _ => return Err(bad()),
         };
-        let (inputs, rest) = reals.split_first_chunk::<2>().ok_or_else(bad)?;
+        let (fixed, rest) = reals.split_first_chunk::<8>().ok_or_else(bad)?;
         let sim = match has_sim {
             0 if rest.is_empty() => None,
             1 if rest.len() >= 3 => Some(SimulatorState {
@@ -570,15 +727,19 @@ impl Saved {
             _ => return Err(bad()),
         };
         Ok(Saved {
+            guid,
             phase,
-            inputs: *inputs,
+            parameters: [fixed[0], fixed[1], fixed[2], fixed[3]],
+            start_time: fixed[4],
+            last_successful_time: fixed[5],
+            inputs: [fixed[6], fixed[7]],
             inputs_set: [flags & 1 != 0, flags & 2 != 0],
             sim,
         })
     }
 }
 
-const MAGIC: [u8; 8] = *b"ahvfmu1\0";
+const MAGIC: [u8; 8] = *b"ahvfmu2\0";
 
 #[cfg(test)]
 mod tests {
@@ -702,5 +863,110 @@ mod tests {
         i.enter_initialization().expect("enter");
         i.exit_initialization().expect("exit");
         i.do_step(0.0, 0.05).expect("step");
+    }
+
+    /// A state restores onto an instance that was reset, or that runs other parameters (it
+    /// re-trims for the state's), and a state saved before the initialisation takes the
+    /// instance back there; the outputs are the saved run's.
+    #[test]
+    fn states_restore_across_phases_and_parameters() {
+        let mut a = stepping();
+        a.do_step(0.0, 0.05).expect("step");
+        let saved = a.save();
+        a.do_step(0.05, 0.05).expect("step");
+        let expected: Vec<f64> = (9..28).map(|r| a.get_real(r).expect("output")).collect();
+        let (e, vehicle, export) = export_files(false);
+        let mut b = Instance::new(&e.guid, &vehicle, &export).expect("instance");
+        b.set_real(vr(Quantity::TrimMach), 7.0).expect("Mach");
+        b.enter_initialization().expect("enter");
+        b.exit_initialization().expect("exit");
+        b.restore(&saved).expect("restore onto other parameters");
+        assert_eq!(b.get_real(vr(Quantity::TrimMach)).expect("Mach"), 8.0);
+        b.do_step(0.05, 0.05).expect("step");
+        let got: Vec<f64> = (9..28).map(|r| b.get_real(r).expect("output")).collect();
+        assert_eq!(got, expected);
+        b.reset();
+        b.restore(&saved).expect("restore onto a reset instance");
+        assert_eq!(b.phase(), Phase::Stepping);
+        let early = {
+            let (e, vehicle, export) = export_files(false);
+            Instance::new(&e.guid, &vehicle, &export)
+                .expect("instance")
+                .save()
+        };
+        b.restore(&early).expect("back before the initialisation");
+        assert_eq!(b.phase(), Phase::Instantiated);
+        assert!(b.get_real(vr(Quantity::Speed)).is_err());
+    }
+
+    /// Saved states this FMU could not have made are refused, the instance unchanged.
+    #[test]
+    fn hostile_states_are_refused() {
+        let mut i = stepping();
+        let good = i.save();
+        let before = i.save();
+        let mut bad = good.clone();
+        bad.inputs[1] = f64::NAN;
+        let mut bad2 = good.clone();
+        bad2.phase = Phase::Instantiated;
+        let mut bad3 = good.clone();
+        bad3.guid = "{other}".to_string();
+        let mut bad4 = good.clone();
+        bad4.inputs[0] += 0.01;
+        for (b, why) in [
+            (bad, "outside the limits"),
+            (bad2, "inconsistent"),
+            (bad3, "another FMU"),
+            (bad4, "differ"),
+        ] {
+            let bytes = b.to_bytes();
+            let back = Saved::from_bytes(&bytes).expect("well-formed bytes");
+            let m = i.restore(&back).expect_err("refused").message;
+            assert!(m.contains(why), "{m}");
+            assert_eq!(i.save(), before);
+        }
+    }
+
+    /// An input that chokes the engine leaves the state's outputs as they are and the
+    /// loads at their last value with a warning; the next step is discarded at once.
+    #[test]
+    fn outputs_survive_an_input_the_engine_cannot_take() {
+        let mut i = stepping();
+        let ct = i.get_real(vr(Quantity::ThrustCoefficient)).expect("C_T");
+        assert!(i.take_warning().is_none());
+        i.set_real(vr(Quantity::Fer), 1.0)
+            .expect("within the limits");
+        let mach = i.get_real(vr(Quantity::Mach)).expect("Mach from the state");
+        assert!((mach - 8.0).abs() < 1e-9);
+        assert!(i.take_warning().is_none());
+        assert_eq!(
+            i.get_real(vr(Quantity::ThrustCoefficient))
+                .expect("last C_T"),
+            ct
+        );
+        let w = i.take_warning().expect("a warning");
+        assert!(w.contains("CT at t = 0") && w.contains("choking"), "{w}");
+        let f = i.do_step(0.0, 0.01).expect_err("discarded");
+        assert_eq!(f.status, Status::Discard);
+        assert_eq!(i.last_successful_time(), 0.0);
+    }
+
+    /// Terminate only after the initialisation; a step's work is capped before it starts.
+    #[test]
+    fn terminate_and_step_bounds() {
+        let (e, vehicle, export) = export_files(false);
+        let mut i = Instance::new(&e.guid, &vehicle, &export).expect("instance");
+        assert!(i.terminate().is_err());
+        let mut i = stepping();
+        let m = i.do_step(0.0, 1e4).expect_err("too long").message;
+        assert!(m.contains("sub-steps"), "{m}");
+        i.terminate().expect("terminate");
+        assert!(
+            i.do_step(0.0, 0.01)
+                .expect_err("terminated")
+                .message
+                .contains("terminated")
+        );
+        assert!(i.get_real(vr(Quantity::Speed)).is_ok());
     }
 }

@@ -16,4 +16,11 @@ pub mod package;
 pub mod variables;
 
 pub use export::Export;
+
+/// A hash of the sources this build comes from (the crate, the library, the lock file).
+pub const BUILD_ID: &str = env!("AHV_FMU_BUILD_ID");
+
+/// The marker the binary carries (the `AHV_FMU_BUILD` symbol): `ahv-fmu-build:` and the
+/// [`BUILD_ID`]. The packager requires it in the library it ships.
+pub const BUILD_MARKER: &str = concat!("ahv-fmu-build:", env!("AHV_FMU_BUILD_ID"));
 pub use package::{PackageError, package};

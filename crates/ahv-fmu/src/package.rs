@@ -17,6 +17,8 @@ use crate::variables::{Quantity, table};
 pub enum PackageError {
     /// The vehicle or the settings do not make a working unit (the reason names them).
     Unit(String),
+    /// The library given is not this build's FMU binary.
+    Library(String),
     /// The archive could not be assembled.
     Archive(String),
 }
@@ -24,7 +26,7 @@ pub enum PackageError {
 impl std::fmt::Display for PackageError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            PackageError::Unit(m) => write!(f, "{m}"),
+            PackageError::Unit(m) | PackageError::Library(m) => write!(f, "{m}"),
             PackageError::Archive(m) => write!(f, "the FMU archive: {m}"),
         }
     }
@@ -37,7 +39,9 @@ impl std::error::Error for PackageError {}
 ///
 /// # Errors
 /// [`PackageError::Unit`] when the resources do not instantiate or trim at the start
-/// parameters; [`PackageError::Archive`] for a failure of the ZIP writer.
+/// parameters; [`PackageError::Library`] when `binary` is not an ELF library carrying this
+/// build's [`BUILD_MARKER`](crate::BUILD_MARKER); [`PackageError::Archive`] for a failure of the ZIP
+/// writer.
 pub fn package(
     d: &Description,
     vehicle: &str,
@@ -73,6 +77,19 @@ pub fn package(
             generation_tool: format!("ahv {}", env!("CARGO_PKG_VERSION")),
         }
     };
+    if !binary.starts_with(b"\x7fELF") {
+        return Err(PackageError::Library(
+            "it is not a shared library (no ELF header)".to_string(),
+        ));
+    }
+    let marker = crate::BUILD_MARKER.as_bytes();
+    if !binary.windows(marker.len()).any(|w| w == marker) {
+        return Err(PackageError::Library(format!(
+            "it was not built from these sources (no marker {}): rebuild it \
+             with this ahv (`cargo build -p ahv-cli -p ahv-fmu`, --release alike)",
+            crate::BUILD_MARKER
+        )));
+    }
     let xml = model_description(export, &facts);
     let archive = |e: zip::result::ZipError| PackageError::Archive(e.to_string());
     let io = |e: std::io::Error| PackageError::Archive(e.to_string());
@@ -103,7 +120,8 @@ mod tests {
     fn archive_layout_and_refusal() {
         let d = Description::default_vehicle();
         let e = Export::new(&d, 1, false, 8.0, 25_000.0, 310.15, 0.01);
-        let bytes = package(&d, "default", &e, b"\x7fELF binary").expect("packaged");
+        let binary = format!("\x7fELF binary {}", crate::BUILD_MARKER).into_bytes();
+        let bytes = package(&d, "default", &e, &binary).expect("packaged");
         let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).expect("a ZIP");
         let mut read = |name: &str| {
             let mut s = Vec::new();
@@ -113,7 +131,7 @@ mod tests {
                 .expect("read");
             s
         };
-        assert_eq!(read("binaries/linux64/ahv.so"), b"\x7fELF binary");
+        assert_eq!(read("binaries/linux64/ahv.so"), binary);
         let vehicle = String::from_utf8(read("resources/vehicle.toml")).expect("UTF-8");
         assert_eq!(Description::from_toml(&vehicle).expect("vehicle"), d);
         let export: Export =
@@ -123,7 +141,14 @@ mod tests {
         let xml = String::from_utf8(read("modelDescription.xml")).expect("UTF-8");
         assert!(xml.contains(&e.guid));
         let far = Export::new(&d, 1, false, 0.5, 25_000.0, 310.15, 0.01);
-        let err = package(&d, "default", &far, b"\x7fELF").expect_err("no trim");
+        let err = package(&d, "default", &far, &binary).expect_err("no trim");
         assert!(err.to_string().contains("Mach number = 0.5"), "{err}");
+        let stale = package(&d, "default", &e, b"\x7fELF ahv-fmu-build:0").expect_err("stale");
+        assert!(
+            stale.to_string().contains("not built from these sources"),
+            "{stale}"
+        );
+        let text = package(&d, "default", &e, b"solid x").expect_err("not ELF");
+        assert!(text.to_string().contains("ELF"), "{text}");
     }
 }

@@ -66,10 +66,17 @@ def vr(md):
     return {v.name: v.valueReference for v in md.modelVariables}
 
 
+# FMPy's logger proxy (it formats the variadic message in C) keeps the last Python logger
+# in one global slot, which every later instance's messages reach: every logger made here
+# stays alive to the end of the module.
+_ALIVE: list = []
+
+
 class Logged:
     """A callback table whose logger records (status, category, message)."""
 
     def __init__(self):
+        _ALIVE.append(self)
         self.messages: list[tuple[int, str, str]] = []
 
         def logger(_env, _name, status, category, message):
@@ -193,6 +200,21 @@ def test_leaving_the_envelope_discards_with_the_time(fmu_path, md, vr, tmp_path)
     fmu.doStep(0.0, 0.1)
     fmu.freeFMUstate(saved)
     fmu.freeInstance()
+
+
+def test_fmpy_run_ends_cleanly_where_the_engine_chokes(fmu_path):
+    """A fuel ramp to δT = 1 chokes the combustor part-way: FMPy's own master sees the
+    discard, reads every output at the last successful time (the forces from the last
+    state the engine could take, with a warning) and returns the run up to there."""
+    r0 = fmpy.simulate_fmu(str(fmu_path), stop_time=0.02, step_size=0.02,
+                           output=["trim.delta_T"])
+    fer0 = float(r0["trim.delta_T"][0])
+    ramp = np.array([(0.0, fer0), (1.0, 1.0)],
+                    dtype=[("time", np.float64), ("delta_T", np.float64)])
+    r = fmpy.simulate_fmu(str(fmu_path), stop_time=1.0, step_size=0.02, input=ramp)
+    assert 0.1 < r["time"][-1] < 1.0
+    for name in r.dtype.names:
+        assert np.all(np.isfinite(r[name])), name
 
 
 def test_bad_vehicle_gives_null_with_the_reason(fmu_path, md, tmp_path):

@@ -75,12 +75,6 @@ fn library(args: &FmuArgs) -> anyhow::Result<(PathBuf, Vec<u8>)> {
     let bytes = std::fs::read(&path)
         .with_context(|| format!("cannot read the FMU library '{}'", path.display()))
         .map_err(crate::bad_input)?;
-    if !bytes.starts_with(b"\x7fELF") {
-        return Err(crate::bad_input(anyhow::anyhow!(
-            "'{}' is not a shared library (no ELF header)",
-            path.display()
-        )));
-    }
     Ok((path, bytes))
 }
 
@@ -107,8 +101,14 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         .vehicle
         .name()
         .unwrap_or_else(|| "the embedded default vehicle".to_string());
-    let fmu = ahv_fmu::package(&d, &name, &export, &binary)
-        .map_err(|e| crate::bad_input(anyhow::Error::new(e)))?;
+    let fmu = ahv_fmu::package(&d, &name, &export, &binary).map_err(|e| {
+        crate::bad_input(match e {
+            ahv_fmu::PackageError::Library(m) => {
+                anyhow::anyhow!("the FMU library '{}': {m}", path.display())
+            }
+            e => anyhow::Error::new(e),
+        })
+    })?;
     write_atomic(&args.out, &fmu)?;
     eprintln!(
         "wrote {} ({} bytes, GUID {}, library {})",

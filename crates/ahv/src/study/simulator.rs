@@ -30,15 +30,26 @@ pub struct SimulatorState {
     pub controls: [f64; 2],
 }
 
-/// What the vehicle shows at the simulator's time: the states, the sensors at the IMU and
-/// the flight outputs, in SI.
-#[derive(Debug, Clone, PartialEq)]
+/// What the state alone shows: the flight-path angle, the IMU's readings, Mach and dynamic
+/// pressure — available at any valid state, whatever the controls.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Readout {
     /// Flight-path angle γ = θ − α (rad).
     pub gamma: f64,
     /// Measurements `(V, α_m, Q_m, θ_m, h)` at the IMU ([`crate::control::sensors`]).
     pub measured: [f64; 5],
-    /// The accelerometer's normal load factor (g).
+    /// Mach number, in the model's speed of sound.
+    pub mach: f64,
+    /// Dynamic pressure ½ρV² (Pa), ρ of the US Standard Atmosphere 1976.
+    pub dynamic_pressure: f64,
+}
+
+/// What the state and the held controls make: the forces and the accelerometer, which need
+/// the model evaluated (and so its validity: an engine that chokes at these controls has no
+/// thrust to report).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loads {
+    /// The accelerometer's normal load factor at the IMU (g).
     pub normal_acceleration_g: f64,
     /// Mach, dynamic pressure, forces, C_T, L/D.
     pub flight: FlightOutputs,
@@ -219,17 +230,29 @@ impl<M: Model> Simulator<M> {
         Ok(())
     }
 
-    /// What the vehicle shows now: sensors, n_z and the flight outputs.
+    /// What the state shows ([`Readout`]).
     ///
     /// # Errors
-    /// The model's validity errors at the state and controls (e.g. a control just set that
-    /// unstarts the engine).
+    /// An altitude outside the atmosphere.
     pub fn readout(&self) -> Result<Readout> {
-        let (x, u) = (&self.state.x, &self.state.controls);
-        let xd = self.model.derivatives_f64(x, u)?;
+        let x = &self.state.x;
+        let air = crate::atmosphere::us76(x[index::H])?;
         Ok(Readout {
             gamma: x[index::THETA] - x[index::ALPHA],
             measured: crate::control::sensors::measure(&self.station, x),
+            mach: x[index::V] / self.model.speed_of_sound(x[index::H])?,
+            dynamic_pressure: 0.5 * air.density * x[index::V] * x[index::V],
+        })
+    }
+
+    /// The forces and the accelerometer at the state and the held controls ([`Loads`]).
+    ///
+    /// # Errors
+    /// The model's validity errors there (e.g. a control just set that chokes the engine).
+    pub fn loads(&self) -> Result<Loads> {
+        let (x, u) = (&self.state.x, &self.state.controls);
+        let xd = self.model.derivatives_f64(x, u)?;
+        Ok(Loads {
             normal_acceleration_g: crate::control::sensors::normal_acceleration_g(
                 &self.station,
                 x,
