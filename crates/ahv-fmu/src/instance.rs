@@ -1,6 +1,6 @@
 //! One FMU instance's life, in safe Rust: the FMI 2.0 co-simulation state machine
 //! (FMI 2.0.4 §4.2.4: instantiated → initialisation → stepping → terminated) over the
-//! library's [`Simulator`]. The C API ([`crate::api`]) only translates pointers into the
+//! library's [`Simulator`]. The C API (`api.rs`) only translates pointers into the
 //! calls here and their outcomes into `fmi2Status`.
 
 use ahv::description::Description;

@@ -5,7 +5,7 @@
 //! - [`instance`]: the FMI state machine over the library's `Simulator`, in safe Rust.
 //! - `api` (in the cdylib): the 34 `fmi2*` functions of a co-simulation unit; the only
 //!   `unsafe` code of the project.
-//! - [`description`] and [`package`]: `modelDescription.xml` and the `.fmu` archive, for
+//! - [`description`] and [`mod@package`]: `modelDescription.xml` and the `.fmu` archive, for
 //!   `ahv fmu`.
 
 mod api;

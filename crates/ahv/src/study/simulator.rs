@@ -293,12 +293,12 @@ mod tests {
         assert!((x[index::V] - t.state[index::V]).abs() < 1e-4);
         assert!((x[index::ALPHA] - t.alpha).abs() < 1e-7);
         assert_eq!(sim.state().time, 0.5);
+        let l = sim.loads().expect("loads");
+        let nz = l.normal_acceleration_g;
+        assert!((nz - 1.0).abs() < 1e-6, "{nz}");
         let r = sim.readout().expect("readout");
-        assert!(
-            (r.normal_acceleration_g - 1.0).abs() < 1e-6,
-            "{}",
-            r.normal_acceleration_g
-        );
+        assert_eq!(r.mach, l.flight.mach);
+        assert_eq!(r.dynamic_pressure, l.flight.dynamic_pressure);
     }
 
     /// With constant controls, steps of 10 ms are the RK4 of `dynamics::simulate` with
