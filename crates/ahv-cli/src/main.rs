@@ -6,6 +6,7 @@
 
 mod args;
 mod commands;
+mod input;
 mod output;
 mod progress;
 
@@ -101,8 +102,14 @@ fn main() -> ExitCode {
             .map(String::as_str)
             .or_else(|| info.payload().downcast_ref::<&str>().copied())
             .unwrap_or("");
-        if message.contains("failed printing to stdout") {
-            std::process::exit(141);
+        if let Some(why) = message.strip_prefix("failed printing to stdout: ") {
+            // A closed pipe is the reader's choice: quiet, as any Unix filter. Any other
+            // failure (a full disk, `> /dev/full`) is said, in one line.
+            if why.contains("Broken pipe") {
+                std::process::exit(141);
+            }
+            eprintln!("error: cannot write to standard output: {why}");
+            std::process::exit(1);
         }
         default_hook(info);
     }));

@@ -1166,3 +1166,76 @@ fn control_design_gives_a_stable_loop_and_a_riccati_solution_that_checks() {
         .clone();
     assert!(String::from_utf8(out.stderr).unwrap().contains("bogus"));
 }
+
+/// Files that are not what they claim: devices (endless), oversized files, non-UTF-8 paths;
+/// a full disk on stdout. Each is one line on stderr and a typed exit code, never a panic or
+/// an endless read.
+#[test]
+fn hostile_files_and_streams_are_one_line_errors() {
+    let big = scratch("big-vehicle.toml");
+    std::fs::write(&big, " ".repeat((1 << 20) + 1)).unwrap();
+    let big = big.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["vehicle", "check", "/dev/zero"], "not a regular file"),
+        (
+            vec!["geometry", "summary", "--mesh", "/dev/zero"],
+            "not a regular file",
+        ),
+        (
+            vec!["database", "--grid", "/dev/zero", "--out", "x.csv"],
+            "not a regular file",
+        ),
+        (
+            vec!["trim", "--mach", "8", "--model", "/dev/zero"],
+            "not a regular file",
+        ),
+        (
+            vec!["fit", "--database", "/dev/zero", "--out", "f.json"],
+            "not a regular file",
+        ),
+        (
+            vec!["control", "design", "--weights", "/dev/zero"],
+            "not a regular file",
+        ),
+        (
+            vec!["vehicle", "check", big],
+            "larger than the 1048576 accepted",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = ahv().args(&args).assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // A path that is not UTF-8 is reported, lossily, in JSON: no panic.
+    use std::os::unix::ffi::OsStrExt;
+    let odd = std::env::temp_dir().join(std::ffi::OsStr::from_bytes(b"ahv-\xff.toml"));
+    std::fs::write(&odd, stdout(&["vehicle", "default"])).unwrap();
+    let out = ahv()
+        .args(["vehicle", "check", "--json"])
+        .arg(&odd)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["valid"], true);
+    // A full disk on stdout is said, not a silent exit.
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ahv"))
+        .args(["atmosphere", "--altitude", "0:80000:100"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("No space left") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+}

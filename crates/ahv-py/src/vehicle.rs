@@ -370,8 +370,8 @@ fn columns<'py>(
     Ok(())
 }
 
-/// Largest vehicle or fit file read (the default vehicle is 5 kB).
-const MAX_FILE: u64 = 16 << 20;
+/// Largest vehicle file read: the library's cap.
+const MAX_FILE: u64 = ahv::io::limits::VEHICLE_FILE;
 
 /// The text of a regular file of at most [`MAX_FILE`] bytes (never a FIFO or a device).
 fn read(path: &std::path::Path) -> PyResult<String> {

@@ -25,6 +25,10 @@ use crate::model::index;
 use crate::propulsion::{Engine, EngineStatus};
 use crate::vehicle::Vehicle;
 
+/// Most points a grid may hold (its axes' product): each is a full evaluation of the vehicle,
+/// and the study layer caps a database at 10⁵ rows.
+pub const MAX_POINTS: f64 = 1e6;
+
 /// The six database variables in Table 3's order.
 pub const VARIABLES: [&str; 6] = ["alpha", "mach", "elevator", "fer", "eta", "eta_dot"];
 
@@ -155,7 +159,11 @@ impl Grid {
 
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.axes().iter().map(|a| a.len()).product()
+        // Saturating: axes that multiply past usize (a hostile grid file) count as
+        // usize::MAX, which every cap refuses, instead of wrapping to a small number.
+        self.axes()
+            .iter()
+            .fold(1usize, |n, a| n.saturating_mul(a.len()))
     }
 
     /// Whether the grid has no point.
@@ -173,10 +181,11 @@ impl Grid {
         })
     }
 
-    /// Every axis non-empty, finite and strictly increasing; Mach above 1.
+    /// Every axis non-empty, finite and strictly increasing; Mach above 1; at most
+    /// [`MAX_POINTS`] points in all.
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] naming the axis and the offending value.
+    /// [`Error::OutOfRange`] naming the axis and the offending value, or the product.
     pub fn validate(&self) -> Result<()> {
         for (name, axis) in QUANTITIES.iter().zip(self.axes()) {
             check(
@@ -196,7 +205,12 @@ impl Grid {
         }
         self.mach
             .iter()
-            .try_for_each(|&m| check(QUANTITIES[1], m, Limit::Above(1.0)))
+            .try_for_each(|&m| check(QUANTITIES[1], m, Limit::Above(1.0)))?;
+        check(
+            "grid points (the axes' product)",
+            self.len() as f64,
+            Limit::AtMost(MAX_POINTS),
+        )
     }
 
     /// Point `i` in row order: α slowest, then Ma, δe, δT, η, and η̇ fastest (Table 3's

@@ -413,6 +413,29 @@ pub struct MeshResolution {
     pub elevator_points: usize,
 }
 
+/// Most panels a vehicle's mesh may have, by [`MeshResolution::estimated_panels`]: memory
+/// and every evaluation's work grow with it (4·10⁶ estimated is about 3·10⁶ panels, 0.5 GB
+/// and a second to generate; the default vehicle has 10⁴).
+pub const MAX_PANELS: f64 = 4e6;
+
+impl MeshResolution {
+    /// An upper bound on the mesh's panel count, known before it is built: each body
+    /// cross-section has at most `8 n_b + 4 n_w + 8` points and each strip between two
+    /// stations two triangles per point; the stations are the target plus at most 16 (one
+    /// per window between the outline's ≤ 12 break points, the end, and four doubled where
+    /// the engine or the wing starts or stops); each elevator loft has `4 n_e² + 4 n_e`
+    /// triangles. 1.6× the count for the default vehicle, ≤ 3× for any tested (tested).
+    pub fn estimated_panels(&self) -> f64 {
+        let (s, nb, nw, ne) = (
+            self.stations as f64,
+            self.body_span_points as f64,
+            self.wing_span_points as f64,
+            self.elevator_points as f64,
+        );
+        2.0 * (8.0 * nb + 4.0 * nw + 8.0) * (s + 16.0) + 8.0 * ne * ne + 8.0 * ne
+    }
+}
+
 /// How μ* follows from μ_e (the `[thermal]` section's `viscosity`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -449,10 +472,20 @@ impl Description {
     /// Parses and validates a vehicle description.
     ///
     /// # Errors
-    /// [`Error::VehicleFile`] for malformed TOML, a missing or unknown key, or a value of
-    /// the wrong type (the message gives the line); [`Error::InvalidVehicle`] for a value
+    /// [`Error::VehicleFile`] for a text over [`crate::io::limits::VEHICLE_FILE`], malformed
+    /// TOML, a missing or unknown key, or a value of the wrong type (the message gives the
+    /// line); [`Error::InvalidVehicle`] for a value
     /// outside its physical range or inconsistent with another.
     pub fn from_toml(text: &str) -> Result<Description> {
+        if text.len() as u64 > crate::io::limits::VEHICLE_FILE {
+            return Err(Error::VehicleFile {
+                message: format!(
+                    "{} bytes is larger than the {} accepted",
+                    text.len(),
+                    crate::io::limits::VEHICLE_FILE
+                ),
+            });
+        }
         let d: Description = toml::from_str(text).map_err(|e| {
             let at = e.span().map(|span| {
                 let before = &text[..span.start.min(text.len())];
@@ -477,10 +510,10 @@ impl Description {
         let b = &self.body;
         let w = &self.wing;
         let e = &self.elevator;
-        positive("body.L", b.l)?;
-        positive("body.W", b.w)?;
-        positive("body.H", b.h)?;
-        positive("body.W_E", b.w_e)?;
+        length("body.L", b.l)?;
+        length("body.W", b.w)?;
+        length("body.H", b.h)?;
+        length("body.W_E", b.w_e)?;
         require(
             "body.W_E",
             b.w_e,
@@ -523,9 +556,9 @@ impl Description {
             b.x_1f <= b.x_2e,
             "≤ body.X_2E (ramp ends inside the engine)",
         )?;
-        positive("wing.L_WR", w.l_wr)?;
-        positive("wing.L_WT", w.l_wt)?;
-        positive("wing.L_WS", w.l_ws)?;
+        length("wing.L_WR", w.l_wr)?;
+        length("wing.L_WT", w.l_wt)?;
+        length("wing.L_WS", w.l_ws)?;
         require(
             "wing.L_WT",
             w.l_wt,
@@ -536,8 +569,8 @@ impl Description {
         require(
             "wing.C_W",
             w.c_w,
-            w.c_w > 0.0 && w.c_w <= 0.2,
-            "in (0, 0.2]",
+            (MIN_THICKNESS..=0.2).contains(&w.c_w),
+            "in [1e-4, 0.2] (thinner leaves float-noise gaps in the mesh)",
         )?;
         require(
             "wing.x_te",
@@ -558,23 +591,23 @@ impl Description {
             x_root_le >= 0.0,
             "≤ wing.x_te·body.L (root starts behind the nose)",
         )?;
-        positive("elevator.chord", e.chord)?;
-        positive("elevator.span", e.span)?;
+        length("elevator.chord", e.chord)?;
+        length("elevator.span", e.span)?;
         require(
             "elevator.thickness",
             e.thickness,
-            e.thickness > 0.0 && e.thickness <= 0.2,
-            "in (0, 0.2]",
+            (MIN_THICKNESS..=0.2).contains(&e.thickness),
+            "in [1e-4, 0.2] (thinner leaves float-noise gaps in the mesh)",
         )?;
         angle("elevator.max_deflection", e.max_deflection, 0.0, 45.0)?;
-        positive("mass.mass", self.mass.mass)?;
+        within("mass.mass", self.mass.mass, 1.0, 1e8, "kg")?;
         require(
             "mass.taper",
             self.mass.taper,
             self.mass.taper.abs() < 1.0,
             "in (−1, 1) (m(x) > 0 at both ends)",
         )?;
-        finite("mass.z", self.mass.z)?;
+        within("mass.z", self.mass.z, -MAX_LENGTH, MAX_LENGTH, "m")?;
         require(
             "mass.point (count)",
             self.mass.points.len() as f64,
@@ -582,15 +615,18 @@ impl Description {
             "at most 100",
         )?;
         for p in &self.mass.points {
-            positive("mass.point.mass", p.mass)?;
+            within("mass.point.mass", p.mass, 1e-6, 1e8, "kg")?;
             require("mass.point.x", p.x, (0.0..=1.0).contains(&p.x), "in [0, 1]")?;
-            finite("mass.point.z", p.z)?;
+            within("mass.point.z", p.z, -MAX_LENGTH, MAX_LENGTH, "m")?;
         }
-        positive("reference.area", self.reference.area)?;
-        positive("reference.chord", self.reference.chord)?;
-        positive(
+        within("reference.area", self.reference.area, 1e-6, 1e6, "m²")?;
+        length("reference.chord", self.reference.chord)?;
+        within(
             "structure.first_mode_frequency",
             self.structure.first_mode_frequency,
+            1e-2,
+            1e4,
+            "rad/s",
         )?;
         require(
             "structure.damping",
@@ -619,8 +655,14 @@ impl Description {
             g.compression_efficiency > 0.0 && g.compression_efficiency <= 1.0,
             "in (0, 1]",
         )?;
-        positive("engine.stoichiometric_fuel_air", g.stoichiometric_fuel_air)?;
-        positive("engine.heating_value", g.heating_value)?;
+        within(
+            "engine.stoichiometric_fuel_air",
+            g.stoichiometric_fuel_air,
+            1e-4,
+            1.0,
+            "",
+        )?;
+        within("engine.heating_value", g.heating_value, 1e5, 1e9, "J/kg")?;
         require(
             "engine.combustion_efficiency",
             g.combustion_efficiency,
@@ -670,18 +712,24 @@ impl Description {
                 "a temperature in (0, 5000) K",
             )?;
         }
-        positive("engine.min_dynamic_pressure", g.min_dynamic_pressure)?;
+        within(
+            "engine.min_dynamic_pressure",
+            g.min_dynamic_pressure,
+            1.0,
+            1e7,
+            "Pa",
+        )?;
         require(
             "engine.max_dynamic_pressure",
             g.max_dynamic_pressure,
-            g.max_dynamic_pressure > g.min_dynamic_pressure,
-            "> engine.min_dynamic_pressure",
+            g.max_dynamic_pressure > g.min_dynamic_pressure && g.max_dynamic_pressure <= 1e8,
+            "> engine.min_dynamic_pressure and ≤ 1e8 Pa",
         )?;
         require(
             "engine.min_mass_flow",
             g.min_mass_flow,
-            g.min_mass_flow >= 0.0,
-            "≥ 0",
+            (0.0..=1e6).contains(&g.min_mass_flow),
+            "in [0, 1e6] kg/s",
         )?;
         let a = &self.actuators;
         require(
@@ -724,7 +772,17 @@ impl Description {
         count("mesh.stations", m.stations, 4, 20_000)?;
         count("mesh.body_span_points", m.body_span_points, 2, 2_000)?;
         count("mesh.wing_span_points", m.wing_span_points, 2, 2_000)?;
-        count("mesh.elevator_points", m.elevator_points, 2, 2_000)
+        count("mesh.elevator_points", m.elevator_points, 2, 2_000)?;
+        let panels = m.estimated_panels();
+        require(
+            "mesh (estimated panels)",
+            panels,
+            panels <= MAX_PANELS,
+            &format!(
+                "at most {MAX_PANELS:.0} panels, estimated as 2(8 body_span_points + 4 \
+                 wing_span_points + 8)(stations + 16) + 8 elevator_points² + 8 elevator_points"
+            ),
+        )
         // Geometric consistency (the outline's pieces fitting together) is the geometry
         // builder's check, and component names the thermal model's.
     }
@@ -742,12 +800,31 @@ pub(crate) fn require(key: &'static str, value: f64, ok: bool, constraint: &str)
     }
 }
 
-fn positive(key: &'static str, value: f64) -> Result<()> {
-    require(key, value, value > 0.0, "> 0")
+/// Longest length a vehicle file may give (m); the shortest is [`MIN_LENGTH`]. Every
+/// quantity is bounded on both sides so that nothing derived from it (areas, volumes,
+/// inertias, modal masses, frequencies) can overflow or vanish downstream.
+pub const MAX_LENGTH: f64 = 1e3;
+/// Shortest length a vehicle file may give (m).
+pub const MIN_LENGTH: f64 = 1e-3;
+/// Thinnest wing or elevator, as a fraction of its chord.
+const MIN_THICKNESS: f64 = 1e-4;
+
+fn length(key: &'static str, value: f64) -> Result<()> {
+    within(key, value, MIN_LENGTH, MAX_LENGTH, "m")
 }
 
-fn finite(key: &'static str, value: f64) -> Result<()> {
-    require(key, value, true, "finite")
+fn within(key: &'static str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<()> {
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    require(
+        key,
+        value,
+        (lo..=hi).contains(&value),
+        &format!("in [{lo:e}, {hi:e}]{unit}"),
+    )
 }
 
 fn fraction(key: &'static str, value: f64) -> Result<()> {
@@ -819,5 +896,34 @@ mod tests {
         assert!(e.contains("body.H"), "{e}");
         let e = bad("C_W = 0.03", "C_W = 0.0");
         assert!(e.contains("wing.C_W"), "{e}");
+    }
+
+    /// Every quantity is bounded on both sides, so nothing derived from a valid file can
+    /// overflow; the refusal names the key and prints the value readably.
+    #[test]
+    fn extreme_values_are_refused_readably() {
+        let text = DEFAULT_TOML;
+        for (line, key) in [
+            (
+                "first_mode_frequency = 19.6",
+                "structure.first_mode_frequency",
+            ),
+            ("L = 30.48", "body.L"),
+            ("C_W = 0.03", "wing.C_W"),
+        ] {
+            for bad in ["1e300", "1e-300", "1e155"] {
+                let name = line.split(" = ").next().unwrap_or("");
+                let t = text.replacen(line, &format!("{name} = {bad}"), 1);
+                let e = Description::from_toml(&t).expect_err(key).to_string();
+                assert!(e.contains(key), "{e}");
+                assert!(e.len() < 200 && !e.contains("00000000"), "{e}");
+            }
+        }
+        let e = Description::from_toml(&" ".repeat(2 << 20)).expect_err("too large");
+        assert!(e.to_string().contains("larger than"), "{e}");
+        assert_eq!(crate::error::readable(1e300), "1e300");
+        assert_eq!(crate::error::readable(25_000.0), "25000");
+        assert_eq!(crate::error::readable(-2.5e-9), "-2.5e-9");
+        assert_eq!(crate::error::readable(0.0), "0");
     }
 }

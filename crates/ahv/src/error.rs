@@ -37,13 +37,25 @@ impl Limit {
 impl fmt::Display for Limit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Limit::AtLeast(min) => write!(f, "≥ {min}"),
-            Limit::Above(min) => write!(f, "> {min}"),
-            Limit::AtMost(max) => write!(f, "≤ {max}"),
-            Limit::Below(max) => write!(f, "< {max}"),
-            Limit::Within(min, max) => write!(f, "in [{min}, {max}]"),
+            Limit::AtLeast(min) => write!(f, "≥ {}", readable(*min)),
+            Limit::Above(min) => write!(f, "> {}", readable(*min)),
+            Limit::AtMost(max) => write!(f, "≤ {}", readable(*max)),
+            Limit::Below(max) => write!(f, "< {}", readable(*max)),
+            Limit::Within(min, max) => write!(f, "in [{}, {}]", readable(*min), readable(*max)),
             Limit::Finite => write!(f, "finite"),
         }
+    }
+}
+
+/// `v` as a person reads it: plain for ordinary magnitudes (`0.5`, `25000`), scientific
+/// outside them (`1e300`, `2.5e-9`), never three hundred digits; the shortest text that
+/// reads back as the same `f64` either way.
+pub fn readable(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -52,7 +64,7 @@ impl fmt::Display for Limit {
 #[non_exhaustive]
 pub enum Error {
     /// An input lies outside the range where the method is valid.
-    #[error("{quantity} = {value} is outside the valid range: must be {limit}")]
+    #[error("{quantity} = {} is outside the valid range: must be {limit}", readable(*value))]
     OutOfRange {
         /// What the number is, with its unit, e.g. `"geometric altitude (m)"`.
         quantity: &'static str,
@@ -98,7 +110,7 @@ pub enum Error {
         message: String,
     },
     /// A vehicle parameter is outside its physical range or inconsistent with another.
-    #[error("vehicle parameter {key} = {value} violates: must be {constraint}")]
+    #[error("vehicle parameter {key} = {} violates: must be {constraint}", readable(*value))]
     InvalidVehicle {
         /// The key, `section.name` as in the file.
         key: &'static str,

@@ -2,7 +2,6 @@
 //! trim, its margins, its flight on the nonlinear flexible vehicle, its gain schedule and the
 //! Monte Carlo of its loop.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use ahv::control::{Command, DesignSettings, Grid, Weights};
@@ -162,24 +161,15 @@ fn pair(s: &str) -> Result<(f64, f64), String> {
     Ok((finite(a)?, finite(b)?))
 }
 
-/// Largest weights or uncertainty file read.
-const MAX_SETTINGS_FILE: u64 = 1 << 20;
-
 /// A small TOML settings file (weights, uncertainty), every key known.
 fn read_settings<T: serde::de::DeserializeOwned>(what: &str, path: &Path) -> anyhow::Result<T> {
     let bad =
         |m: String| crate::bad_input(anyhow::anyhow!("{what} file '{}': {m}", path.display()));
-    let meta = std::fs::metadata(path).map_err(|e| bad(e.to_string()))?;
-    if !meta.is_file() {
-        return Err(bad("not a regular file".into()));
-    }
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_SETTINGS_FILE + 1).read_to_string(&mut text))
-        .map_err(|e| bad(e.to_string()))?;
-    if text.len() as u64 > MAX_SETTINGS_FILE {
-        return Err(bad(format!("larger than {MAX_SETTINGS_FILE} bytes")));
-    }
+    let text = crate::input::read_text(
+        path,
+        &format!("{what} file"),
+        ahv::io::limits::SETTINGS_FILE,
+    )?;
     toml::from_str(&text).map_err(|e| bad(e.message().trim().to_string()))
 }
 

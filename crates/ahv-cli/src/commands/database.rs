@@ -70,9 +70,11 @@ fn load_grid(spec: &str) -> anyhow::Result<GridChoice> {
     if spec == "table3" {
         return Ok(GridChoice::Table3);
     }
-    let text = std::fs::read_to_string(spec)
-        .with_context(|| format!("cannot read grid file '{spec}'"))
-        .map_err(crate::bad_input)?;
+    let text = crate::input::read_text(
+        std::path::Path::new(spec),
+        "grid file",
+        ahv::io::limits::SETTINGS_FILE,
+    )?;
     Ok(GridChoice::Given(
         GridFile::parse(spec, &text).with_context(|| format!("grid file '{spec}'"))?,
     ))

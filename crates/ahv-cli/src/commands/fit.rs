@@ -44,9 +44,7 @@ pub struct FitArgs {
 }
 
 fn read(path: &Path, what: &str) -> anyhow::Result<Vec<u8>> {
-    std::fs::read(path)
-        .with_context(|| format!("cannot read {what} '{}'", path.display()))
-        .map_err(crate::bad_input)
+    crate::input::read(path, what, ahv::io::limits::DATABASE_FILE)
 }
 
 /// Runs `ahv fit`.
@@ -161,9 +159,7 @@ pub fn load_model(
             FitVehicle::from_description(d, omega),
         )?);
     }
-    let text = std::fs::read_to_string(spec)
-        .with_context(|| format!("cannot read model file '{spec}'"))
-        .map_err(crate::bad_input)?;
+    let text = crate::input::read_text(Path::new(spec), "model file", ahv::io::limits::MODEL_FILE)?;
     Ok(FitFile::parse(spec, &text)
         .with_context(|| format!("model file '{spec}'"))?
         .model)

@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 
 use ahv_fmu::Export;
-use anyhow::Context as _;
 use clap::Args;
 
 use crate::args::finite;
@@ -56,25 +55,14 @@ fn library(args: &FmuArgs) -> anyhow::Result<(PathBuf, Vec<u8>)> {
             .and_then(|e| e.parent().map(|d| d.join(LIBRARY)))
             .unwrap_or_else(|| PathBuf::from(LIBRARY)),
     };
-    let size = std::fs::metadata(&path)
-        .with_context(|| {
-            format!(
-                "the FMU library '{}' is not there: build it with `cargo build --release -p \
-                 ahv-fmu` (it lands next to ahv) or pass --library",
-                path.display()
-            )
-        })
-        .map_err(crate::bad_input)?
-        .len();
-    if size > MAX_LIBRARY_BYTES {
+    if !path.exists() {
         return Err(crate::bad_input(anyhow::anyhow!(
-            "the FMU library '{}' is {size} bytes, more than the {MAX_LIBRARY_BYTES} accepted",
+            "the FMU library '{}' is not there: build it with `cargo build --release -p \
+             ahv-fmu` (it lands next to ahv) or pass --library",
             path.display()
         )));
     }
-    let bytes = std::fs::read(&path)
-        .with_context(|| format!("cannot read the FMU library '{}'", path.display()))
-        .map_err(crate::bad_input)?;
+    let bytes = crate::input::read(&path, "FMU library", MAX_LIBRARY_BYTES)?;
     Ok((path, bytes))
 }
 

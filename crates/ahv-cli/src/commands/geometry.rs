@@ -76,9 +76,7 @@ pub struct ThreeViewArgs {
 
 /// Reads an STL user mesh; a missing file is bad input.
 pub fn read_mesh(path: &Path) -> anyhow::Result<Mesh> {
-    let bytes = std::fs::read(path)
-        .with_context(|| format!("cannot read mesh file '{}'", path.display()))
-        .map_err(crate::bad_input)?;
+    let bytes = crate::input::read(path, "mesh file", ahv::io::limits::MESH_FILE)?;
     stl::read_stl(&bytes).with_context(|| format!("'{}'", path.display()))
 }
 

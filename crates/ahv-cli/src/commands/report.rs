@@ -51,7 +51,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let failed = report.stages.iter().filter(|o| !o.ok).count();
     if args.json {
         let v = serde_json::json!({
-            "out": args.out, "index": args.out.join("index.html"),
+            // Lossy: JSON holds text, and a path need not be UTF-8.
+            "out": args.out.to_string_lossy(), "index": args.out.join("index.html").to_string_lossy(),
             "seconds": total, "failed_stages": failed, "stages": report.stages,
         });
         println!("{}", serde_json::to_string_pretty(&v)?);

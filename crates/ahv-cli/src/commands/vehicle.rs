@@ -56,9 +56,7 @@ pub fn load_with_text(path: Option<&Path>) -> anyhow::Result<(Description, Strin
     match path {
         None => Ok((Description::default_vehicle(), DEFAULT_TOML.to_string())),
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read vehicle file '{}'", p.display()))
-                .map_err(crate::bad_input)?;
+            let text = crate::input::read_text(p, "vehicle file", ahv::io::limits::VEHICLE_FILE)?;
             let d = Description::from_toml(&text).with_context(|| format!("'{}'", p.display()))?;
             Ok((d, text))
         }
@@ -74,7 +72,10 @@ pub fn run(cmd: &VehicleCommand) -> anyhow::Result<()> {
             ahv::study::geometry::check(&d)
                 .with_context(|| format!("'{}'", args.file.display()))?;
             if args.json {
-                let v = serde_json::json!({ "file": args.file, "valid": true, "body_length_m": d.body.l });
+                let v = serde_json::json!({
+                    // Lossy: JSON holds text, and a path need not be UTF-8.
+                    "file": args.file.to_string_lossy(), "valid": true, "body_length_m": d.body.l,
+                });
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 println!("{}: valid", args.file.display());

@@ -18,6 +18,13 @@ const MAX_TRIANGLES: u64 = 20_000_000;
 /// file, the line for ASCII, or a non-finite coordinate.
 pub fn read_stl(bytes: &[u8]) -> Result<Mesh> {
     let bad = |message: String| Error::MeshFile { message };
+    if bytes.len() as u64 > crate::io::limits::MESH_FILE {
+        return Err(bad(format!(
+            "{} bytes is larger than the {} accepted",
+            bytes.len(),
+            crate::io::limits::MESH_FILE
+        )));
+    }
     let triangles = if is_binary(bytes) {
         read_binary(bytes)?
     } else if bytes

@@ -181,3 +181,71 @@ mod random_vehicles {
         }
     }
 }
+
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// Valid means usable: a vehicle scaled anywhere in the range the file accepts, with
+    /// wings and elevators down to the thinnest allowed, meshes closed and outward with
+    /// every derived quantity finite.
+    #[test]
+    fn valid_vehicles_at_the_extremes_mesh_closed_and_finite(
+        u in -1.5..1.45_f64, cw in 1e-4..0.2_f64, te in 1e-4..0.2_f64, thin in 0..3_u8,
+    ) {
+        let k = 10f64.powf(u);
+        let mut d = Description::default_vehicle();
+        let b = &mut d.body;
+        b.l *= k; b.w *= k; b.h *= k; b.w_e *= k; b.y_e *= k;
+        let g = &mut d.wing;
+        g.l_wr *= k; g.l_wt *= k; g.l_ws *= k;
+        g.c_w = if thin == 0 { 1e-4 } else { cw };
+        d.elevator.chord *= k; d.elevator.span *= k;
+        d.elevator.thickness = if thin == 1 { 1e-4 } else { te };
+        d.reference.area *= k * k; d.reference.chord *= k;
+        d.mass.mass = (d.mass.mass * k.powi(3)).clamp(1.0, 1e8);
+        prop_assume!(d.validate().is_ok());
+        let geom = match Geometry::new(&d) {
+            Ok(g) => g,
+            // A typed refusal (e.g. the engine's contraction for this outline) is fine.
+            Err(e) => { prop_assert!(!e.to_string().contains("defect"), "{e}"); return Ok(()); }
+        };
+        let c = geom.mesh.check();
+        prop_assert!(c.is_valid(), "scale {k}: {c:?}");
+        let p = geom.mesh.properties();
+        prop_assert!(p.volume.is_finite() && p.volume > 0.0 && p.planform_area.is_finite());
+        prop_assert!(geom.mesh.panels.area.iter().all(|a| a.is_finite() && *a > 0.0));
+    }
+}
+
+/// The panel estimate bounds the count from above, not far above, and a mesh whose factors
+/// each pass but whose product is 10⁹ panels is refused before it is built.
+#[test]
+fn panel_estimate_bounds_the_mesh() {
+    let mut d = Description::default_vehicle();
+    for (s, nb, nw, ne) in [
+        (60, 8, 8, 6),
+        (4, 2, 2, 2),
+        (200, 3, 20, 12),
+        (30, 40, 2, 30),
+    ] {
+        d.mesh.stations = s;
+        d.mesh.body_span_points = nb;
+        d.mesh.wing_span_points = nw;
+        d.mesh.elevator_points = ne;
+        let n = Geometry::new(&d).expect("valid").mesh.panels.len() as f64;
+        let e = d.mesh.estimated_panels();
+        assert!(
+            n <= e && e <= 4.0 * n,
+            "{s} {nb} {nw} {ne}: {n} panels, estimate {e}"
+        );
+    }
+    d.mesh.stations = 20_000;
+    d.mesh.body_span_points = 2_000;
+    d.mesh.wing_span_points = 2_000;
+    let err = Geometry::new(&d).expect_err("too many panels").to_string();
+    assert!(
+        err.contains("estimated panels") && err.contains("4000000"),
+        "{err}"
+    );
+}

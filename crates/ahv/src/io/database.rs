@@ -83,6 +83,7 @@ impl GridFile {
     /// [`Error::File`] for malformed TOML or a missing or unknown key; the grid's own
     /// range errors.
     pub fn parse(path: &str, text: &str) -> Result<Grid> {
+        super::limits::check("grid file", path, text.len(), super::limits::SETTINGS_FILE)?;
         let g: GridFile = toml::from_str(text).map_err(|e| Error::File {
             path: path.into(),
             message: e.message().into(),
@@ -128,6 +129,7 @@ impl Sidecar {
     /// # Errors
     /// [`Error::File`] for anything but a sidecar of this format.
     pub fn parse(path: &str, text: &str) -> Result<Sidecar> {
+        super::limits::check("sidecar", path, text.len(), super::limits::DATABASE_FILE)?;
         let s: Sidecar = serde_json::from_str(text).map_err(|e| Error::File {
             path: path.into(),
             message: format!("not an {FORMAT} sidecar: {e}"),
@@ -207,6 +209,7 @@ pub struct Samples {
 /// # Errors
 /// [`Error::File`] for a malformed row (with its line), a non-finite value, or no rows.
 pub fn read_csv(path: &str, text: &[u8]) -> Result<Samples> {
+    super::limits::check("database", path, text.len(), super::limits::DATABASE_FILE)?;
     let mut r = csv::Reader::from_reader(text);
     let mut out = Samples {
         inputs: vec![],

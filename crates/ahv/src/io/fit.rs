@@ -101,6 +101,7 @@ impl FitFile {
     /// # Errors
     /// [`Error::File`] for anything but a fit file of this format; the model's own checks.
     pub fn parse(path: &str, text: &str) -> Result<FitFile> {
+        super::limits::check("model file", path, text.len(), super::limits::MODEL_FILE)?;
         let f: FitFile = serde_json::from_str(text).map_err(|e| Error::File {
             path: path.into(),
             message: format!("not an `ahv fit` output ({e})"),

@@ -7,4 +7,5 @@
 
 pub mod database;
 pub mod fit;
+pub mod limits;
 pub mod state_space;
