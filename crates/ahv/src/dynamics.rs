@@ -51,17 +51,34 @@ fn axpy(x: &[f64], h: f64, ks: &[(&[f64], f64)]) -> Vec<f64> {
 /// One classical RK4 step of `f` from (t, x) by h.
 ///
 /// # Errors
-/// Whatever `f` returns.
+/// Whatever `f` returns; a derivative of the wrong length or not finite; a state that
+/// overflows.
 pub fn rk4_step(f: &mut Rhs<'_>, t: f64, x: &[f64], h: f64) -> Result<Vec<f64>> {
-    let k1 = f(t, x)?;
-    let k2 = f(t + 0.5 * h, &axpy(x, 0.5 * h, &[(&k1, 1.0)]))?;
-    let k3 = f(t + 0.5 * h, &axpy(x, 0.5 * h, &[(&k2, 1.0)]))?;
-    let k4 = f(t + h, &axpy(x, h, &[(&k3, 1.0)]))?;
-    Ok(axpy(
+    let mut g = |t: f64, x: &[f64]| -> Result<Vec<f64>> {
+        let k = f(t, x)?;
+        check(
+            "derivatives (as many as the states)",
+            k.len() as f64,
+            Limit::Within(x.len() as f64, x.len() as f64),
+        )?;
+        for &v in &k {
+            check("state derivative", v, Limit::Finite)?;
+        }
+        Ok(k)
+    };
+    let k1 = g(t, x)?;
+    let k2 = g(t + 0.5 * h, &axpy(x, 0.5 * h, &[(&k1, 1.0)]))?;
+    let k3 = g(t + 0.5 * h, &axpy(x, 0.5 * h, &[(&k2, 1.0)]))?;
+    let k4 = g(t + h, &axpy(x, h, &[(&k3, 1.0)]))?;
+    let next = axpy(
         x,
         h / 6.0,
         &[(&k1, 1.0), (&k2, 2.0), (&k3, 2.0), (&k4, 1.0)],
-    ))
+    );
+    for &v in &next {
+        check("state after an RK4 step", v, Limit::Finite)?;
+    }
+    Ok(next)
 }
 
 /// Dormand–Prince 5(4) tableau.
@@ -362,6 +379,21 @@ mod tests {
     /// y″ = −y: y = cos t.
     fn oscillator(_: f64, x: &[f64]) -> Result<Vec<f64>> {
         Ok(vec![x[1], -x[0]])
+    }
+
+    /// A right-hand side that gives NaN, too few entries or an overflowing state is a
+    /// typed error, not an `Ok` full of NaN.
+    #[test]
+    fn rk4_refuses_what_is_not_finite() {
+        let x = [1.0, 0.0];
+        let mut nan = |_: f64, _: &[f64]| Ok(vec![f64::NAN, 0.0]);
+        assert!(rk4_step(&mut nan, 0.0, &x, 0.1).is_err());
+        let mut short = |_: f64, _: &[f64]| Ok(vec![0.0]);
+        assert!(rk4_step(&mut short, 0.0, &x, 0.1).is_err());
+        let mut huge = |_: f64, _: &[f64]| Ok(vec![f64::MAX, 0.0]);
+        assert!(rk4_step(&mut huge, 0.0, &x, 10.0).is_err());
+        let mut ok = |t: f64, x: &[f64]| oscillator(t, x);
+        assert!(rk4_step(&mut ok, 0.0, &x, 0.1).is_ok());
     }
 
     #[test]

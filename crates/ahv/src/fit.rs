@@ -144,19 +144,33 @@ impl Polynomial {
     }
 }
 
-/// The paper's eq. 39 in percent: `‖u − û‖₂/‖u‖₂ × 100`.
-pub fn relative_error(actual: &[f64], fitted: &[f64]) -> f64 {
+/// The paper's eq. 39 in percent: `‖u − û‖₂/‖u‖₂ × 100` (0 for `u = 0`).
+///
+/// # Errors
+/// Slices of different lengths; a non-finite value in either.
+pub fn relative_error(actual: &[f64], fitted: &[f64]) -> Result<f64> {
+    check(
+        "fitted values (as many as the actual ones)",
+        fitted.len() as f64,
+        Limit::Within(actual.len() as f64, actual.len() as f64),
+    )?;
+    for &v in actual.iter().chain(fitted) {
+        check("value compared by eq. 39", v, Limit::Finite)?;
+    }
     let (num, den) = actual
         .iter()
         .zip(fitted)
         .fold((0.0, 0.0), |(n, d), (u, f)| {
             (n + (u - f) * (u - f), d + u * u)
         });
-    if den > 0.0 {
+    let re = if den > 0.0 {
         100.0 * (num / den).sqrt()
     } else {
         0.0
-    }
+    };
+    // Finite inputs can still overflow their squares (|u| > 1e154).
+    check("relative error (eq. 39, %)", re, Limit::Finite)?;
+    Ok(re)
 }
 
 /// How a fit chooses its terms.
@@ -437,7 +451,7 @@ pub fn fit(z: &[[f64; 6]], output: &[f64], levels: [usize; 6], s: &FitSettings) 
     let fitted: Vec<f64> = z.iter().map(|zi| polynomial.eval(zi)).collect();
     let norm2: f64 = output.iter().map(|u| u * u).sum();
     Ok(Fitted {
-        re_fit_percent: relative_error(output, &fitted),
+        re_fit_percent: relative_error(output, &fitted)?,
         re_cv_percent: if norm2 > 0.0 {
             100.0 * (sse[chosen - 1] / norm2).sqrt()
         } else {
@@ -1018,8 +1032,12 @@ mod tests {
     #[test]
     fn validate_relative_error_eq_39() {
         // ‖(3,4) − (3,0)‖/‖(3,4)‖ = 4/5.
-        assert!((relative_error(&[3.0, 4.0], &[3.0, 0.0]) - 80.0).abs() < 1e-12);
-        assert_eq!(relative_error(&[0.0], &[0.0]), 0.0);
+        let re = |a: &[f64], f: &[f64]| relative_error(a, f).expect("finite");
+        assert!((re(&[3.0, 4.0], &[3.0, 0.0]) - 80.0).abs() < 1e-12);
+        assert_eq!(re(&[0.0], &[0.0]), 0.0);
+        assert!(relative_error(&[1.0, f64::NAN], &[1.0, 1.0]).is_err());
+        assert!(relative_error(&[1.0, 2.0], &[1.0]).is_err());
+        assert!(relative_error(&[1e200], &[0.0]).is_err());
     }
 
     #[test]
@@ -1111,7 +1129,7 @@ mod model_tests {
                 .zip(&tab)
                 .filter_map(|(r, t)| Some((r.outputs()[k]?, pick(t)?)))
                 .unzip();
-            let re = relative_error(&actual, &fitted);
+            let re = relative_error(&actual, &fitted).expect("finite");
             assert!(
                 (re - fits[k].re_fit_percent).abs() < 1e-9,
                 "{k}: {re} vs {:?}",

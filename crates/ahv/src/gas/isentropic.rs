@@ -9,6 +9,10 @@ use crate::error::{Limit, Result, check};
 use crate::scalar::Scalar;
 use crate::solve::{lift, newton_bisect};
 
+/// Largest area ratio A/A* the inverse area–Mach relation accepts (Mach ≈ 100 on the
+/// supersonic branch for γ = 1.4).
+pub const MAX_AREA_RATIO: f64 = 1e12;
+
 impl Gas {
     /// Stagnation-to-static temperature ratio `T₀/T = 1 + (γ−1)/2 · M²`.
     #[inline]
@@ -62,17 +66,20 @@ impl Gas {
         Ok(((t_ratio - 1.0) * (2.0 / (g - 1.0))).sqrt())
     }
 
-    /// Mach number for an area ratio `A/A* ≥ 1` on the chosen branch (inverse area–Mach).
+    /// Mach number for an area ratio `1 ≤ A/A* ≤` [`MAX_AREA_RATIO`] on the chosen branch
+    /// (inverse area–Mach).
     ///
     /// At `A/A* = 1` both branches give M = 1, where dM/d(A/A*) is infinite: the result
     /// then carries zero derivative parts.
     ///
     /// # Errors
     /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `A/A* < 1` (no isentropic
-    /// solution: the duct would choke).
+    /// solution: the duct would choke) or above [`MAX_AREA_RATIO`].
     pub fn mach_from_area_ratio<T: Scalar>(&self, ratio: T, regime: Regime) -> Result<T> {
         let a = ratio.re();
-        check("area ratio A/A*", a, Limit::AtLeast(1.0))?;
+        // Above 1e12 the supersonic root is past Mach 100 and the subsonic one below
+        // Mach 1e-12: no duct of this model, and the log-form root finding loses its bracket.
+        check("area ratio A/A*", a, Limit::Within(1.0, MAX_AREA_RATIO))?;
         if a == 1.0 {
             return Ok(T::cst(1.0));
         }
@@ -132,6 +139,27 @@ impl Gas {
 mod tests {
     use super::*;
     use num_dual::{Dual64, first_derivative};
+
+    /// Both branches hold to the cap, and beyond it (and at ∞ or NaN) a typed error, never
+    /// an `Ok` that is not finite.
+    #[test]
+    fn area_ratio_inverse_is_finite_or_refused() {
+        let gas = Gas::AIR;
+        for regime in [Regime::Subsonic, Regime::Supersonic] {
+            let m = gas
+                .mach_from_area_ratio(MAX_AREA_RATIO, regime)
+                .expect("at the cap");
+            assert!(m.is_finite() && m > 0.0);
+            let back = gas.area_ratio(m).expect("area ratio");
+            assert!(
+                (back / MAX_AREA_RATIO - 1.0).abs() < 1e-9,
+                "{regime:?}: {back}"
+            );
+            for bad in [1e300, f64::INFINITY, f64::NAN, 0.5] {
+                assert!(gas.mach_from_area_ratio(bad, regime).is_err(), "{bad}");
+            }
+        }
+    }
 
     #[test]
     fn area_ratio_inverse_derivative_is_the_reciprocal_slope() {

@@ -234,14 +234,17 @@ impl FitRequest {
                     .zip(&holdout.outputs)
                     .filter_map(|(x, y)| Some((y[k]?, fits[k].polynomial.eval(&norm.apply(x)))))
                     .unzip();
-                Quality {
+                Ok(Quality {
                     coefficient: COEFFICIENTS[k].into(),
                     terms: fits[k].polynomial.terms.len(),
                     rows: fits[k].rows,
                     re_fit_percent: fits[k].re_fit_percent,
                     re_cv_percent: fits[k].re_cv_percent,
-                    re_holdout_percent: (!actual.is_empty())
-                        .then(|| relative_error(&actual, &fitted)),
+                    re_holdout_percent: if actual.is_empty() {
+                        None
+                    } else {
+                        Some(relative_error(&actual, &fitted)?)
+                    },
                     holdout_rows: actual.len(),
                     paper_re_percent: PAPER_RE[k],
                     formula: format!(
@@ -249,9 +252,9 @@ impl FitRequest {
                         SYMBOLS[k],
                         fits[k].polynomial.formula(&crate::fit::FORMULA_NAMES)
                     ),
-                }
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
         Ok(FitFile {
             format: crate::io::fit::FORMAT.into(),
             ahv_version: env!("CARGO_PKG_VERSION").into(),
