@@ -9,7 +9,39 @@ use std::path::Path;
 use anyhow::Context;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
+/// `-` is standard output, and a device or FIFO (`/dev/null`, `/dev/stdout`) is written
+/// through: renaming over it would replace the device with a file. A folder or a symbolic
+/// link is refused before anything is written (the rename would replace the link, not
+/// what it points to).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    use std::os::unix::fs::FileTypeExt;
+    if path.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        return match out.write_all(bytes).and_then(|()| out.flush()) {
+            // A closed pipe (`| head`) is the reader's choice: quiet, as for any filter.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
+            r => r.context("cannot write to standard output"),
+        };
+    }
+    if let Ok(meta) = fs::symlink_metadata(path) {
+        let t = meta.file_type();
+        let refuse = |why: &str| {
+            crate::bad_input(anyhow::anyhow!("cannot write '{}': {why}", path.display()))
+        };
+        if t.is_symlink() {
+            return Err(refuse("it is a symbolic link; name the file itself"));
+        }
+        if t.is_dir() {
+            return Err(refuse("it is a folder; name a file"));
+        }
+        if t.is_char_device() || t.is_block_device() || t.is_fifo() {
+            return fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|mut f| f.write_all(bytes))
+                .with_context(|| format!("cannot write '{}'", path.display()));
+        }
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -32,4 +64,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         let _ = fs::remove_file(&tmp);
     }
     result.with_context(|| format!("cannot write '{}'", path.display()))
+}
+
+/// Makes the output folder `dir` (with its parents), refusing an existing file or link there.
+pub fn output_dir(dir: &Path) -> anyhow::Result<()> {
+    if let Ok(meta) = fs::symlink_metadata(dir) {
+        if !meta.is_dir() {
+            return Err(crate::bad_input(anyhow::anyhow!(
+                "cannot write into '{}': it is not a folder",
+                dir.display()
+            )));
+        }
+    }
+    fs::create_dir_all(dir).with_context(|| format!("cannot make the folder '{}'", dir.display()))
 }

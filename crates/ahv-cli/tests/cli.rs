@@ -1239,3 +1239,61 @@ fn hostile_files_and_streams_are_one_line_errors() {
         "{err}"
     );
 }
+
+/// `--out` never replaces what is not a plain file: a device is written through (renaming
+/// over /dev/null as root would replace it), a symbolic link or a folder is refused, `-` is
+/// stdout; a folder output that is a file is refused.
+#[test]
+fn outputs_respect_devices_links_and_folders() {
+    use std::os::unix::fs::FileTypeExt;
+    ahv()
+        .args([
+            "geometry",
+            "export",
+            "--format",
+            "stl",
+            "--out",
+            "/dev/null",
+        ])
+        .assert()
+        .success();
+    let t = std::fs::metadata("/dev/null").unwrap().file_type();
+    assert!(t.is_char_device(), "/dev/null is still a device");
+    let target = scratch("link-target.stl");
+    std::fs::write(&target, b"keep").unwrap();
+    let link = scratch("link.stl");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let folder = std::env::temp_dir();
+    for (out, needle) in [
+        (link.to_str().unwrap(), "symbolic link"),
+        (folder.to_str().unwrap(), "is a folder"),
+    ] {
+        let o = ahv()
+            .args(["geometry", "export", "--format", "stl", "--out", out])
+            .assert()
+            .code(2)
+            .get_output()
+            .clone();
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(
+            err.contains(needle) && err.trim_end().lines().count() == 1,
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read(&target).unwrap(), b"keep");
+    let obj = stdout(&["geometry", "export", "--format", "obj", "--out", "-"]);
+    assert!(obj.starts_with("# ahv mesh"));
+    let o = ahv()
+        .args(["trim-map", "--mach", "8", "--altitude", "25000", "--out"])
+        .arg(&target)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    assert!(
+        String::from_utf8(o.stderr)
+            .unwrap()
+            .contains("not a folder")
+    );
+}

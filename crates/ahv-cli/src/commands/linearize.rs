@@ -9,7 +9,6 @@ use ahv::study::Physics;
 use ahv::study::linear::{LinearRequest, LinearResult, PoleZeroRequest, Swept};
 use ahv::study::open_loop::OpenLoopRequest;
 use ahv::vehicle::Options;
-use anyhow::Context;
 use clap::{Args, ValueEnum};
 
 use crate::args::{Sweep, finite, sweep};
@@ -225,8 +224,7 @@ pub fn run(args: &LinearizeArgs) -> anyhow::Result<()> {
                 ..OpenLoopRequest::default()
             }
             .run(&d)?;
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create '{}'", dir.display()))?;
+            crate::output::output_dir(dir)?;
             let json = serde_json::to_string_pretty(&o)? + "\n";
             write_atomic(&dir.join("open_loop.json"), json.as_bytes())?;
             for (name, svg) in ahv_report::figures::open_loop(&o) {
@@ -321,8 +319,7 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
         physics: args.point.physics(&d)?,
     }
     .run(&d)?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create '{}'", args.out.display()))?;
+    crate::output::output_dir(&args.out)?;
     write_atomic(&args.out.join("pole_zero.csv"), pz.to_csv().as_bytes())?;
     let svg = ahv_report::figures::pole_zero(&pz);
     write_atomic(&args.out.join("pole_zero.svg"), svg.as_bytes())?;

@@ -87,7 +87,7 @@ pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
 }
 
 fn write(args: &MapArgs, files: &[(&str, String)]) -> anyhow::Result<()> {
-    std::fs::create_dir_all(&args.out)?;
+    crate::output::output_dir(&args.out)?;
     for (name, text) in files {
         write_atomic(&args.out.join(name), text.as_bytes())?;
     }
