@@ -68,13 +68,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 
 /// Makes the output folder `dir` (with its parents), refusing an existing file or link there.
 pub fn output_dir(dir: &Path) -> anyhow::Result<()> {
-    if let Ok(meta) = fs::symlink_metadata(dir) {
-        if !meta.is_dir() {
-            return Err(crate::bad_input(anyhow::anyhow!(
-                "cannot write into '{}': it is not a folder",
-                dir.display()
-            )));
-        }
+    if let Ok(meta) = fs::symlink_metadata(dir)
+        && !meta.is_dir()
+    {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "cannot write into '{}': it is not a folder",
+            dir.display()
+        )));
     }
     fs::create_dir_all(dir).with_context(|| format!("cannot make the folder '{}'", dir.display()))
 }
