@@ -14,14 +14,21 @@ use anyhow::Context;
 /// link is refused before anything is written (the rename would replace the link, not
 /// what it points to).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    write_set(&[(path, bytes)])
+}
+
+/// How one output is written.
+enum Target {
+    Stdout,
+    Device,
+    File(std::path::PathBuf),
+}
+
+/// Checks `path` and says how it will be written; refuses a link or a folder.
+fn target(path: &Path) -> anyhow::Result<Target> {
     use std::os::unix::fs::FileTypeExt;
     if path.as_os_str() == "-" {
-        let mut out = std::io::stdout().lock();
-        return match out.write_all(bytes).and_then(|()| out.flush()) {
-            // A closed pipe (`| head`) is the reader's choice: quiet, as for any filter.
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
-            r => r.context("cannot write to standard output"),
-        };
+        return Ok(Target::Stdout);
     }
     if let Ok(meta) = fs::symlink_metadata(path) {
         let t = meta.file_type();
@@ -35,11 +42,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
             return Err(refuse("it is a folder; name a file"));
         }
         if t.is_char_device() || t.is_block_device() || t.is_fifo() {
-            return fs::OpenOptions::new()
-                .write(true)
-                .open(path)
-                .and_then(|mut f| f.write_all(bytes))
-                .with_context(|| format!("cannot write '{}'", path.display()));
+            return Ok(Target::Device);
         }
     }
     let dir = match path.parent() {
@@ -49,21 +52,76 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let name = path
         .file_name()
         .with_context(|| format!("output path '{}' names no file", path.display()))?;
-    let tmp = dir.join(format!(
+    Ok(Target::File(dir.join(format!(
         ".{}.tmp-{}",
         name.to_string_lossy(),
         std::process::id()
-    ));
-    let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    ))))
+}
+
+/// Writes several outputs all or nothing, as far as a file system allows: every file is
+/// written to its temporary first and only when all are complete are they renamed into
+/// place (a failure before that leaves no output and no temporary behind). Devices and `-`
+/// are written after the files.
+pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
+    let targets = files
+        .iter()
+        .map(|(p, _)| target(p))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let mut written: Vec<&std::path::PathBuf> = Vec::new();
+    let cleanup = |written: &[&std::path::PathBuf]| {
+        for t in written {
+            let _ = fs::remove_file(t);
+        }
+    };
+    for ((path, bytes), t) in files.iter().zip(&targets) {
+        if let Target::File(tmp) = t {
+            let r = (|| {
+                let mut f = fs::File::create(tmp)?;
+                f.write_all(bytes)?;
+                f.sync_all()
+            })();
+            if let Err(e) = r {
+                let _ = fs::remove_file(tmp);
+                cleanup(&written);
+                return Err(e).with_context(|| format!("cannot write '{}'", path.display()));
+            }
+            written.push(tmp);
+        }
     }
-    result.with_context(|| format!("cannot write '{}'", path.display()))
+    for (i, ((path, _), t)) in files.iter().zip(&targets).enumerate() {
+        if let Target::File(tmp) = t {
+            if let Err(e) = fs::rename(tmp, path) {
+                // Whatever was not yet renamed is removed; earlier renames stand.
+                for later in &targets[i..] {
+                    if let Target::File(t) = later {
+                        let _ = fs::remove_file(t);
+                    }
+                }
+                return Err(e).with_context(|| format!("cannot write '{}'", path.display()));
+            }
+        }
+    }
+    for ((path, bytes), t) in files.iter().zip(&targets) {
+        match t {
+            Target::Stdout => {
+                let mut out = std::io::stdout().lock();
+                match out.write_all(bytes).and_then(|()| out.flush()) {
+                    // A closed pipe (`| head`) is the reader's choice: quiet, as for any
+                    // filter.
+                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
+                    r => r.context("cannot write to standard output")?,
+                }
+            }
+            Target::Device => fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|mut f| f.write_all(bytes))
+                .with_context(|| format!("cannot write '{}'", path.display()))?,
+            Target::File(_) => {}
+        }
+    }
+    Ok(())
 }
 
 /// Makes the output folder `dir` (with its parents), refusing an existing file or link there.

@@ -1297,3 +1297,66 @@ fn outputs_respect_devices_links_and_folders() {
             .contains("not a folder")
     );
 }
+
+/// A database is its four files, all or none: an output that must be refused (here the
+/// Arrow file is a link) stops the run before any of them is written, and no temporary is
+/// left behind.
+#[test]
+fn database_files_are_written_all_or_nothing() {
+    let dir = scratch("db-set");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("db.csv");
+    std::os::unix::fs::symlink("/nowhere", dir.join("db.arrow")).unwrap();
+    let out = ahv()
+        .args([
+            "database",
+            "--grid",
+            "trim",
+            "--levels",
+            "2",
+            "--holdout",
+            "0",
+        ])
+        .args(["--viscous", "off", "--out"])
+        .arg(&csv)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("symbolic link")
+    );
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        left,
+        vec!["db.arrow".to_string()],
+        "only the link: {left:?}"
+    );
+    std::fs::remove_file(dir.join("db.arrow")).unwrap();
+    ahv()
+        .args([
+            "database",
+            "--grid",
+            "trim",
+            "--levels",
+            "2",
+            "--holdout",
+            "3",
+        ])
+        .args(["--viscous", "off", "--out"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["db.arrow", "db.csv", "db.holdout.csv", "db.json"]);
+}

@@ -13,7 +13,7 @@ use serde::Serialize;
 use crate::args::finite;
 use crate::commands::aero::OnOff;
 use crate::commands::vehicle::VehicleArgs;
-use crate::output::write_atomic;
+use crate::output::write_set;
 
 /// Flags of `ahv database`.
 #[derive(Debug, Args)]
@@ -126,12 +126,16 @@ pub fn run(args: &DatabaseArgs) -> anyhow::Result<()> {
     let csv = io::to_csv(&db.rows);
     let arrow = io::to_arrow(&db.rows, &sidecar_text)?;
     let held = (!db.holdout.is_empty()).then(|| io::to_csv(&db.holdout));
-    write_atomic(&args.out, &csv)?;
-    write_atomic(&arrow_path, &arrow)?;
-    write_atomic(&sidecar_path, sidecar_text.as_bytes())?;
+    // The database is its four files: all of them or none.
+    let mut files: Vec<(&Path, &[u8])> = vec![
+        (&args.out, &csv),
+        (&arrow_path, &arrow),
+        (&sidecar_path, sidecar_text.as_bytes()),
+    ];
     if let Some(h) = &held {
-        write_atomic(&holdout_path, h)?;
+        files.push((&holdout_path, h));
     }
+    write_set(&files)?;
     let summary = Summary {
         out: args.out.clone(),
         arrow: arrow_path,

@@ -11,7 +11,6 @@ use clap::Args;
 use crate::args::{Sweep, finite, sweep};
 use crate::commands::aero::OnOff;
 use crate::commands::vehicle::VehicleArgs;
-use crate::output::write_atomic;
 
 /// Flags of `ahv trim-map` and `ahv envelope`.
 #[derive(Debug, Args)]
@@ -88,8 +87,12 @@ pub fn run_envelope(args: &MapArgs) -> anyhow::Result<()> {
 
 fn write(args: &MapArgs, files: &[(&str, String)]) -> anyhow::Result<()> {
     crate::output::output_dir(&args.out)?;
-    for (name, text) in files {
-        write_atomic(&args.out.join(name), text.as_bytes())?;
-    }
+    let paths: Vec<std::path::PathBuf> = files.iter().map(|(n, _)| args.out.join(n)).collect();
+    let set: Vec<(&std::path::Path, &[u8])> = paths
+        .iter()
+        .zip(files)
+        .map(|(p, (_, text))| (p.as_path(), text.as_bytes()))
+        .collect();
+    crate::output::write_set(&set)?;
     Ok(())
 }
