@@ -90,8 +90,10 @@ pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
         }
     }
     for (i, ((path, _), t)) in files.iter().zip(&targets).enumerate() {
-        if let Target::File(tmp) = t {
-            if let Err(e) = fs::rename(tmp, path) {
+        if let Target::File(tmp) = t
+            && let Err(e) = fs::rename(tmp, path)
+        {
+            {
                 // Whatever was not yet renamed is removed; earlier renames stand.
                 for later in &targets[i..] {
                     if let Target::File(t) = later {

@@ -1360,3 +1360,101 @@ fn database_files_are_written_all_or_nothing() {
     names.sort();
     assert_eq!(names, ["db.arrow", "db.csv", "db.holdout.csv", "db.json"]);
 }
+
+/// A UV sphere of radius 1 as ASCII STL (outward winding), without its last `drop` facets.
+fn sphere_stl(drop: usize) -> String {
+    let (n_lat, n_lon) = (12, 24);
+    let p = |i: usize, j: usize| {
+        let th = std::f64::consts::PI * i as f64 / n_lat as f64;
+        // The seam exactly (2π is not 0 in floating point).
+        let ph = 2.0 * std::f64::consts::PI * (j % n_lon) as f64 / n_lon as f64;
+        match i {
+            // The poles exactly, so that they weld.
+            0 => [0.0, 0.0, 1.0],
+            i if i == n_lat => [0.0, 0.0, -1.0],
+            _ => [th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()],
+        }
+    };
+    let mut tris = Vec::new();
+    for i in 0..n_lat {
+        for j in 0..n_lon {
+            let (a, b, c, d) = (p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1));
+            if i > 0 {
+                tris.push([a, b, d]);
+            }
+            if i + 1 < n_lat {
+                tris.push([b, c, d]);
+            }
+        }
+    }
+    tris.truncate(tris.len() - drop);
+    let mut s = String::from("solid sphere\n");
+    for t in tris {
+        s += "facet normal 0 0 0\n outer loop\n";
+        for v in t {
+            s += &format!("  vertex {} {} {}\n", v[0], v[1], v[2]);
+        }
+        s += " endloop\nendfacet\n";
+    }
+    s + "endsolid sphere\n"
+}
+
+/// A blunt body under the tangent-wedge default warns with the detached share (and says it
+/// in JSON); a defective STL warns with the defect, and `--strict` refuses it.
+#[test]
+fn stl_bodies_warn_about_defects_and_unsuited_methods() {
+    let sphere = scratch("sphere.stl");
+    std::fs::write(&sphere, sphere_stl(0)).unwrap();
+    let s = sphere.to_str().unwrap();
+    let aero = [
+        "aero",
+        "--mach",
+        "8",
+        "--alpha",
+        "0",
+        "--mesh",
+        s,
+        "--ref-area",
+        "3.14",
+        "--ref-length",
+        "2",
+        "--viscous",
+        "off",
+        "--json",
+    ];
+    let out = ahv().args(aero).assert().success().get_output().clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("the shock detaches") && err.contains("modified-newtonian"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("mesh file"),
+        "a closed sphere has no defect: {err}"
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let share = v[0]["detached_share"].as_f64().unwrap();
+    assert!(share > 0.1 && share < 0.6, "{share}");
+    let open = scratch("open-sphere.stl");
+    std::fs::write(&open, sphere_stl(3)).unwrap();
+    let o = open.to_str().unwrap();
+    let out = ahv()
+        .args(["geometry", "summary", "--mesh", o])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("open:") && err.contains("holes"), "{err}");
+    let out = ahv()
+        .args(["geometry", "summary", "--strict", "--mesh", o])
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("--strict") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+}

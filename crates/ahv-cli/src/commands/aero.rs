@@ -34,6 +34,10 @@ pub struct AeroArgs {
     /// A closed body from an STL file (metres) instead of the vehicle
     #[arg(long, value_name = "FILE.stl", requires_all = ["ref_area", "ref_length"], conflicts_with = "vehicle")]
     mesh: Option<PathBuf>,
+    /// Refuse a --mesh with a defect (open, non-manifold, inverted, duplicated faces, several
+    /// solids) instead of warning
+    #[arg(long, requires = "mesh")]
+    strict: bool,
     /// Windward method for --mesh
     #[arg(long, value_enum, default_value = "tangent-wedge", requires = "mesh")]
     windward: Method,
@@ -141,7 +145,7 @@ fn point(s: &str) -> Result<[f64; 3], String> {
 pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
     let body = match &args.mesh {
         Some(path) => AeroBody::mesh(
-            read_mesh(path)?,
+            read_mesh(path, args.strict)?,
             args.windward.into(),
             args.leeward.into(),
             Reference {
@@ -167,6 +171,20 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
         .map(|_| request.surface_vtk(&body))
         .transpose()?;
     let rows = request.run(&body)?;
+    if let Some(worst) = rows
+        .iter()
+        .max_by(|a, b| a.detached_share.total_cmp(&b.detached_share))
+        .filter(|r| r.detached_share > ahv::study::aero::DETACHED_WARNING)
+    {
+        eprintln!(
+            "warning: the shock detaches on {:.0} % of the panels at Mach {}, α {:.2}° \
+             (their windward law falls back to modified Newtonian): for a blunt body \
+             --windward modified-newtonian fits; JSON rows give detached_share",
+            100.0 * worst.detached_share,
+            worst.mach,
+            worst.alpha.to_degrees()
+        );
+    }
     if let (Some(path), Some(bytes)) = (&args.vtk, &vtk) {
         write_atomic(path, bytes)?;
     }

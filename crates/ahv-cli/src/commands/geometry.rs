@@ -28,6 +28,10 @@ pub struct Source {
     /// A user mesh (ASCII or binary STL, metres) instead of a generated vehicle
     #[arg(long, value_name = "FILE.stl", conflicts_with = "vehicle")]
     mesh: Option<PathBuf>,
+    /// Refuse a --mesh with a defect (open, non-manifold, inverted, duplicated faces, several
+    /// solids) instead of warning
+    #[arg(long, requires = "mesh")]
+    strict: bool,
 }
 
 /// Flags of `ahv geometry summary`.
@@ -74,10 +78,23 @@ pub struct ThreeViewArgs {
     out: PathBuf,
 }
 
-/// Reads an STL user mesh; a missing file is bad input.
-pub fn read_mesh(path: &Path) -> anyhow::Result<Mesh> {
+/// Reads an STL user mesh; a missing file is bad input. Each defect of the body is a
+/// warning on stderr, or with `strict` the error.
+pub fn read_mesh(path: &Path, strict: bool) -> anyhow::Result<Mesh> {
     let bytes = crate::input::read(path, "mesh file", ahv::io::limits::MESH_FILE)?;
-    stl::read_stl(&bytes).with_context(|| format!("'{}'", path.display()))
+    let (mesh, defects) =
+        stl::read_stl_checked(&bytes).with_context(|| format!("'{}'", path.display()))?;
+    if strict && !defects.is_empty() {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "mesh file '{}': {} (--strict)",
+            path.display(),
+            defects.join("; ")
+        )));
+    }
+    for d in &defects {
+        eprintln!("warning: mesh file '{}': {d}", path.display());
+    }
+    Ok(mesh)
 }
 
 enum Surface {
@@ -88,7 +105,7 @@ enum Surface {
 impl Surface {
     fn load(source: &Source) -> anyhow::Result<Surface> {
         Ok(match &source.mesh {
-            Some(path) => Surface::User(Box::new(read_mesh(path)?)),
+            Some(path) => Surface::User(Box::new(read_mesh(path, source.strict)?)),
             None => {
                 let d = source.vehicle.load()?;
                 Surface::Vehicle(Box::new(Geometry::new(&d)?))

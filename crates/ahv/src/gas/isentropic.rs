@@ -66,7 +66,7 @@ impl Gas {
         Ok(((t_ratio - 1.0) * (2.0 / (g - 1.0))).sqrt())
     }
 
-    /// Mach number for an area ratio `1 ≤ A/A* ≤` [`MAX_AREA_RATIO`] on the chosen branch
+    /// Mach number for an area ratio `1 ≤ A/A* ≤ 1e12` ([`MAX_AREA_RATIO`]) on the chosen branch
     /// (inverse area–Mach).
     ///
     /// At `A/A* = 1` both branches give M = 1, where dM/d(A/A*) is infinite: the result
@@ -74,7 +74,7 @@ impl Gas {
     ///
     /// # Errors
     /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `A/A* < 1` (no isentropic
-    /// solution: the duct would choke) or above [`MAX_AREA_RATIO`].
+    /// solution: the duct would choke) or above 1e12.
     pub fn mach_from_area_ratio<T: Scalar>(&self, ratio: T, regime: Regime) -> Result<T> {
         let a = ratio.re();
         // Above 1e12 the supersonic root is past Mach 100 and the subsonic one below

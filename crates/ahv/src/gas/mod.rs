@@ -21,6 +21,7 @@ mod prandtl_meyer;
 mod rayleigh;
 mod taylor_maccoll;
 
+pub use isentropic::MAX_AREA_RATIO;
 pub use normal_shock::NormalShock;
 pub(crate) use oblique_shock::{DETACH_BLEND, DETACH_MARGIN};
 pub use oblique_shock::{ObliqueShock, ShockBranch, detachment_weight};

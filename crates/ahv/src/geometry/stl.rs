@@ -17,6 +17,18 @@ const MAX_TRIANGLES: u64 = 20_000_000;
 /// [`Error::MeshFile`] naming where the file breaks: the byte size for a truncated binary
 /// file, the line for ASCII, or a non-finite coordinate.
 pub fn read_stl(bytes: &[u8]) -> Result<Mesh> {
+    Ok(read_stl_checked(bytes)?.0)
+}
+
+/// Reads an STL file's bytes, and says what is wrong with the body it describes, one line
+/// per defect (empty for a closed, outward, manifold single solid): several solids, open
+/// edges, non-manifold or inconsistently oriented edges, duplicated faces, inward normals.
+/// The aerodynamics runs on such a body, but its forces mean little; the faces warn, or
+/// refuse when asked to be strict.
+///
+/// # Errors
+/// As [`read_stl`].
+pub fn read_stl_checked(bytes: &[u8]) -> Result<(Mesh, Vec<String>)> {
     let bad = |message: String| Error::MeshFile { message };
     if bytes.len() as u64 > crate::io::limits::MESH_FILE {
         return Err(bad(format!(
@@ -25,15 +37,17 @@ pub fn read_stl(bytes: &[u8]) -> Result<Mesh> {
             crate::io::limits::MESH_FILE
         )));
     }
-    let triangles = if is_binary(bytes) {
-        read_binary(bytes)?
-    } else if bytes
+    // A UTF-8 byte-order mark, as some Windows editors write, before an ASCII `solid`.
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let (triangles, solids) = if is_binary(bytes) {
+        (read_binary(bytes)?, 1)
+    } else if text
         .iter()
         .skip_while(|b| b.is_ascii_whitespace())
         .take(5)
         .eq(b"solid".iter())
     {
-        read_ascii(bytes)?
+        read_ascii(text)?
     } else if bytes.len() >= 84 {
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
         return Err(bad(format!(
@@ -62,7 +76,8 @@ pub fn read_stl(bytes: &[u8]) -> Result<Mesh> {
     if mesh.triangles.is_empty() {
         return Err(bad("no triangle of non-zero area".to_owned()));
     }
-    Ok(mesh)
+    let found = defects(&mesh, solids);
+    Ok((mesh, found))
 }
 
 fn is_binary(bytes: &[u8]) -> bool {
@@ -84,7 +99,7 @@ fn read_binary(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
         .collect())
 }
 
-fn read_ascii(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
+fn read_ascii(bytes: &[u8]) -> Result<(Vec<[[f64; 3]; 3]>, usize)> {
     let text = std::str::from_utf8(bytes).map_err(|e| Error::MeshFile {
         message: format!("ASCII STL is not UTF-8 at byte {}", e.valid_up_to()),
     })?;
@@ -92,6 +107,7 @@ fn read_ascii(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
     let mut current: Vec<[f64; 3]> = Vec::with_capacity(3);
     let mut in_loop = false;
     let mut ended = false;
+    let mut solids = 0usize;
     for (number, line) in text.lines().enumerate() {
         let at = |what: &str| Error::MeshFile {
             message: format!("ASCII STL line {}: {what}: '{}'", number + 1, line.trim()),
@@ -99,7 +115,12 @@ fn read_ascii(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
         let mut words = line.split_whitespace();
         match words.next() {
             None => {}
-            Some("solid") if number == 0 || out.is_empty() && !in_loop => {}
+            Some("solid") if number == 0 || out.is_empty() && !in_loop => solids = 1,
+            // Another solid after an `endsolid`: files exported part by part.
+            Some("solid") if ended && !in_loop => {
+                solids += 1;
+                ended = false;
+            }
             Some("facet") | Some("endfacet") if !in_loop => {}
             Some("outer") if !in_loop => {
                 in_loop = true;
@@ -125,10 +146,7 @@ fn read_ascii(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
                 out.push([a, b, c]);
                 in_loop = false;
             }
-            Some("endsolid") if !in_loop => {
-                ended = true;
-                break;
-            }
+            Some("endsolid") if !in_loop && !ended => ended = true,
             Some(_) => return Err(at("unexpected keyword")),
         }
     }
@@ -137,7 +155,51 @@ fn read_ascii(bytes: &[u8]) -> Result<Vec<[[f64; 3]; 3]>> {
             message: "ASCII STL ends without 'endsolid' (truncated?)".to_owned(),
         });
     }
-    Ok(out)
+    Ok((out, solids))
+}
+
+/// The defects of a body read from `solids` solids ([`read_stl_checked`]).
+fn defects(mesh: &Mesh, solids: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    if solids > 1 {
+        out.push(format!("{solids} solids in one file, read as one body"));
+    }
+    let mut faces: Vec<[u32; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let mut s = *t;
+            s.sort_unstable();
+            s
+        })
+        .collect();
+    faces.sort_unstable();
+    let duplicated = faces.windows(2).filter(|w| w[0] == w[1]).count();
+    if duplicated > 0 {
+        out.push(format!("{duplicated} duplicated faces"));
+    }
+    let c = mesh.check();
+    if c.open_edges > 0 {
+        out.push(format!(
+            "open: {} edges belong to one triangle only (holes)",
+            c.open_edges
+        ));
+    }
+    if c.bad_edges > 0 {
+        out.push(format!(
+            "{} edges shared by more than two triangles or twice in one direction \
+             (non-manifold or inconsistently oriented)",
+            c.bad_edges
+        ));
+    }
+    if c.open_edges == 0 && c.bad_edges == 0 && c.volume < 0.0 {
+        out.push(format!(
+            "inverted: the normals point inward (enclosed volume {:.4e} m³); reverse the \
+             triangles' winding",
+            c.volume
+        ));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -183,6 +245,63 @@ endsolid t
         let c = m.check();
         assert!(c.is_valid(), "{c:?}");
         assert!((c.volume - 1.0 / 6.0).abs() < 1e-12);
+    }
+
+    /// A closed tetrahedron has no defect; a byte-order mark is read past; every defect
+    /// class is named: a missing face (open), a flipped one (orientation), all flipped
+    /// (inverted), a repeated face, two solids in one file.
+    #[test]
+    fn defects_are_named() {
+        let (_, d) = read_stl_checked(TETRA.as_bytes()).unwrap();
+        assert!(d.is_empty(), "{d:?}");
+        let bom = [b"\xEF\xBB\xBF".as_slice(), TETRA.as_bytes()].concat();
+        assert!(read_stl_checked(&bom).unwrap().1.is_empty());
+        let facets: Vec<&str> = TETRA.split("facet normal").collect();
+        let head = facets[0];
+        let body = |fs: &[String]| {
+            let mut t = head.to_string();
+            for f in fs {
+                t += "facet normal";
+                t += f;
+            }
+            if !t.contains("endsolid") {
+                t += "endsolid t\n";
+            }
+            t
+        };
+        let faces: Vec<String> = facets[1..]
+            .iter()
+            .map(|f| f.replace("endsolid t\n", ""))
+            .collect();
+        let flip = |f: &str| {
+            let v: Vec<&str> = f
+                .lines()
+                .filter(|l| l.trim_start().starts_with("vertex"))
+                .collect();
+            f.replacen(v[1], "@", 1)
+                .replacen(v[2], v[1], 1)
+                .replacen("@", v[2], 1)
+        };
+        let open = body(&faces[..3]);
+        let flipped = body(&[
+            flip(&faces[0]),
+            faces[1].clone(),
+            faces[2].clone(),
+            faces[3].clone(),
+        ]);
+        let inverted = body(&faces.iter().map(|f| flip(f)).collect::<Vec<_>>());
+        let repeated = body(&[faces.clone(), vec![faces[0].clone()]].concat());
+        let two = TETRA.to_string() + &TETRA.replace("0 0 1", "0 0 5");
+        for (text, word) in [
+            (open, "open"),
+            (flipped, "inconsistently oriented"),
+            (inverted, "inverted"),
+            (repeated, "duplicated"),
+            (two, "2 solids"),
+        ] {
+            let (_, d) = read_stl_checked(text.as_bytes()).unwrap();
+            assert!(d.iter().any(|l| l.contains(word)), "{word}: {d:?}");
+        }
     }
 
     #[test]

@@ -94,6 +94,10 @@ pub struct ComponentRow {
     pub cm: f64,
 }
 
+/// The share of detached panels above which the faces warn that the windward method does
+/// not suit the body.
+pub const DETACHED_WARNING: f64 = 0.1;
+
 /// The coefficients at one condition.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AeroRow {
@@ -138,8 +142,12 @@ pub struct AeroRow {
     pub cn: f64,
     /// L/D.
     pub lift_to_drag: f64,
-    /// Panels beyond shock detachment.
+    /// Panels beyond shock detachment (their windward law falls back to modified
+    /// Newtonian there).
     pub detached_panels: usize,
+    /// Their share of all the panels: above [`DETACHED_WARNING`] the windward method does
+    /// not suit the body (a blunt one wants Newtonian).
+    pub detached_share: f64,
     /// Per component.
     pub components: Vec<ComponentRow>,
 }
@@ -224,6 +232,7 @@ impl AeroSweepRequest {
                 .map(|k| (k, None))
                 .collect()
         };
+        let panels = body.mesh.panels.area.len().max(1) as f64;
         Ok(results
             .into_iter()
             .zip(conditions)
@@ -247,6 +256,7 @@ impl AeroSweepRequest {
                 cn: r.cn,
                 lift_to_drag: if r.cd != 0.0 { r.cl / r.cd } else { 0.0 },
                 detached_panels: r.detached_panels,
+                detached_share: r.detached_panels as f64 / panels,
                 components: r
                     .components
                     .iter()
