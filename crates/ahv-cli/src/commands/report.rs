@@ -57,6 +57,14 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        for o in report.stages.iter().filter(|o| o.over_budget) {
+            eprintln!(
+                "warning: stage '{}' took {:.1} s, over its {:.0} s budget",
+                o.title,
+                o.seconds,
+                ahv_report::report::STAGE_BUDGET_S
+            );
+        }
         for o in report.stages.iter().filter(|o| !o.ok) {
             eprintln!(
                 "warning: stage '{}' failed: {}",

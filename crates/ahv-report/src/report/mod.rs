@@ -233,6 +233,12 @@ impl Plan {
     }
 }
 
+/// The wall-clock time a stage is expected to take at most (s): the slowest, the closed-loop
+/// flights, take about 7 s on two cores. A stage cannot be stopped from outside (it runs in
+/// process, on bounded work: every solver has an iteration cap); one that runs longer is
+/// marked on the page's timing table and in the JSON, and the faces warn.
+pub const STAGE_BUDGET_S: f64 = 120.0;
+
 /// How one stage went.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Stage {
@@ -244,6 +250,8 @@ pub struct Stage {
     pub command: String,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// Whether it took longer than [`STAGE_BUDGET_S`].
+    pub over_budget: bool,
     /// Whether it ran.
     pub ok: bool,
     /// Why not.
@@ -367,6 +375,7 @@ impl Run<'_> {
             title,
             command,
             seconds: start.elapsed().as_secs_f64(),
+            over_budget: start.elapsed().as_secs_f64() > STAGE_BUDGET_S,
             ok: r.is_ok(),
             error: r.err(),
         });

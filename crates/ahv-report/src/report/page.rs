@@ -727,10 +727,13 @@ fn timing_section(p: &mut Page<'_>) {
             vec![
                 esc(o.title),
                 format!("{:.2}", o.seconds),
-                if o.ok {
-                    "ok".into()
-                } else {
-                    "<span class=\"fail\">failed</span>".into()
+                match (o.ok, o.over_budget) {
+                    (true, false) => "ok".into(),
+                    (true, true) => format!(
+                        "<span class=\"fail\">ok, over its {:.0} s budget</span>",
+                        super::STAGE_BUDGET_S
+                    ),
+                    (false, _) => "<span class=\"fail\">failed</span>".into(),
                 },
             ]
         })
@@ -1118,5 +1121,34 @@ mod tests {
         );
         let t = inputs_table(ahv::description::DEFAULT_TOML);
         assert!(t.contains("<td>L_WR</td><td>8.9369</td><td>root chord (Table 1)</td>"));
+    }
+
+    /// A stage past its budget is marked on the timing table, one within it is not.
+    #[test]
+    fn a_stage_over_its_budget_is_marked() {
+        let stage = |id, seconds: f64| Stage {
+            id,
+            title: id,
+            command: String::new(),
+            seconds,
+            over_budget: seconds > super::super::STAGE_BUDGET_S,
+            ok: true,
+            error: None,
+        };
+        let stages = [stage("quick", 1.0), stage("slow", 200.0)];
+        let results = Results::default();
+        let mut p = Page {
+            results: &results,
+            stages: &stages,
+            files: &[],
+            html: String::new(),
+        };
+        timing_section(&mut p);
+        assert_eq!(
+            p.html.matches("over its 120 s budget").count(),
+            1,
+            "{}",
+            p.html
+        );
     }
 }
