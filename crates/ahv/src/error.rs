@@ -59,6 +59,15 @@ pub fn readable(v: f64) -> String {
     }
 }
 
+/// `v` to four decimals where that reads well, else as [`readable`].
+fn fixed4(v: f64) -> String {
+    if v.is_finite() && v.abs() < 1e9 {
+        format!("{v:.4}")
+    } else {
+        readable(v)
+    }
+}
+
 /// Everything that can go wrong in the library.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -76,8 +85,10 @@ pub enum Error {
     /// The flow deflection exceeds the maximum an attached oblique shock (or conical shock)
     /// can turn at this Mach number.
     #[error(
-        "detached shock: deflection {deflection_deg:.4}° exceeds the maximum {max_deflection_deg:.4}° \
-         for an attached {geometry} shock at Mach {mach}"
+        "detached shock: deflection {}° exceeds the maximum {max_deflection_deg:.4}° for an \
+         attached {geometry} shock at Mach {}",
+        fixed4(*deflection_deg),
+        readable(*mach)
     )]
     DetachedShock {
         /// `"wedge"` (plane oblique shock) or `"cone"` (Taylor–Maccoll).
@@ -91,8 +102,11 @@ pub enum Error {
     },
     /// Heat addition beyond what brings the flow to Mach 1 (Rayleigh flow).
     #[error(
-        "thermal choking: total-temperature ratio {ratio} exceeds the choking limit {max_ratio} \
-         for entry Mach {mach}"
+        "thermal choking: total-temperature ratio {} exceeds the choking limit {} for entry \
+         Mach {}",
+        readable(*ratio),
+        readable(*max_ratio),
+        readable(*mach)
     )]
     ThermalChoking {
         /// Entry Mach number of the heated duct.

@@ -37,9 +37,10 @@ impl Gas {
     /// Area ratio to the sonic throat, `A/A*` (NACA 1135, area–Mach relation).
     ///
     /// # Errors
-    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for M ≤ 0 (the ratio is infinite).
+    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for M < 1e-13 (the ratio is
+    /// infinite at 0) or above [`MAX_MACH`](super::MAX_MACH).
     pub fn area_ratio<T: Scalar>(&self, mach: T) -> Result<T> {
-        check("Mach number", mach.re(), Limit::Above(0.0))?;
+        check_mach(mach.re(), 0.0)?;
         Ok(self.area_ratio_unchecked(mach))
     }
 
@@ -54,12 +55,13 @@ impl Gas {
     /// [`Gas::total_pressure_ratio`]).
     ///
     /// # Errors
-    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `p₀/p < 1`.
+    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `p₀/p < 1` or beyond its value
+    /// at [`MAX_MACH`](super::MAX_MACH).
     pub fn mach_from_total_pressure_ratio<T: Scalar>(&self, ratio: T) -> Result<T> {
         check(
             "total-to-static pressure ratio p0/p",
             ratio.re(),
-            Limit::AtLeast(1.0),
+            Limit::Within(1.0, self.total_pressure_ratio(super::MAX_MACH)),
         )?;
         let g = self.gamma;
         let t_ratio = ratio.powf((g - 1.0) / g);
@@ -114,12 +116,13 @@ impl Gas {
     /// Mach number for a total-to-static temperature ratio `T₀/T ≥ 1`.
     ///
     /// # Errors
-    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `T₀/T < 1`.
+    /// [`Error::OutOfRange`](crate::Error::OutOfRange) for `T₀/T < 1` or beyond its value
+    /// at [`MAX_MACH`](super::MAX_MACH).
     pub fn mach_from_total_temperature_ratio<T: Scalar>(&self, ratio: T) -> Result<T> {
         check(
             "total-to-static temperature ratio T0/T",
             ratio.re(),
-            Limit::AtLeast(1.0),
+            Limit::Within(1.0, self.total_temperature_ratio(super::MAX_MACH)),
         )?;
         Ok(((ratio - 1.0) * (2.0 / (self.gamma - 1.0))).sqrt())
     }

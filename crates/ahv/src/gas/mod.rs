@@ -75,10 +75,20 @@ impl Default for Gas {
     }
 }
 
-/// Rejects Mach numbers below `min` (or non-finite) with a typed error.
+/// Largest Mach number the gas-dynamic relations accept: far beyond where a perfect gas
+/// means anything (Mach 30), short of where their powers of M leave f64.
+pub const MAX_MACH: f64 = 1e6;
+
+/// Rejects a Mach number outside [`min`, [`MAX_MACH`]] (or non-finite) with a typed error;
+/// a zero `min` means 1e-13 (the relations divide by M; the subsonic root of the largest
+/// area ratio, 1e12, is 5.8e-13).
 #[inline]
 pub(crate) fn check_mach(mach: f64, min: f64) -> Result<()> {
-    check("Mach number", mach, Limit::AtLeast(min))
+    check(
+        "Mach number",
+        mach,
+        Limit::Within(if min > 0.0 { min } else { 1e-13 }, MAX_MACH),
+    )
 }
 
 #[cfg(test)]

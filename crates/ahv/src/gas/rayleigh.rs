@@ -34,12 +34,13 @@ pub struct RayleighRatios<T> {
 }
 
 impl Gas {
-    /// Rayleigh-flow ratios to the sonic state at Mach `mach` ≥ 0.
+    /// Rayleigh-flow ratios to the sonic state at Mach `mach` in [1e-6, 1e6] (beyond, the
+    /// ratios leave f64: ρ/ρ* ∝ 1/M² and p₀/p₀* ∝ M⁷ for γ = 1.4).
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] for M ≤ 0.
+    /// [`Error::OutOfRange`] for M outside [1e-6, 1e6].
     pub fn rayleigh<T: Scalar>(&self, mach: T) -> Result<RayleighRatios<T>> {
-        check("Mach number", mach.re(), Limit::Above(0.0))?;
+        check("Mach number", mach.re(), Limit::Within(1e-6, 1e6))?;
         let g = self.gamma;
         let m2 = mach * mach;
         let d = m2 * g + 1.0;
@@ -130,7 +131,7 @@ impl Gas {
     /// brings the exit to Mach 1; [`Error::OutOfRange`] for M₁ ≤ 0 or `tt_ratio` < 1.
     pub fn rayleigh_heat_addition<T: Scalar>(&self, mach: T, tt_ratio: T) -> Result<T> {
         let m1 = mach.re();
-        check("Mach number", m1, Limit::Above(0.0))?;
+        check("Mach number", m1, Limit::Within(1e-6, 1e6))?;
         check(
             "total-temperature ratio Tt2/Tt1",
             tt_ratio.re(),

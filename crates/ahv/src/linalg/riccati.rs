@@ -107,6 +107,7 @@ pub fn care(
     let n = a.nrows();
     let m = b.ncols();
     check_order("Riccati order", n)?;
+    check_order("Riccati inputs (columns of B)", m)?;
     check_dim("Riccati A columns", a.ncols(), n)?;
     check_dim("Riccati B rows", b.nrows(), n)?;
     check_dim("Riccati Q rows", q.nrows(), n)?;
@@ -121,7 +122,8 @@ pub fn care(
     ] {
         check_finite(name, mat.iter())?;
     }
-    let r_chol = symmetric(r).cholesky().ok_or(Error::OutOfRange {
+    // The eigenvalue only for the message: computed when the factorisation fails.
+    let r_chol = symmetric(r).cholesky().ok_or_else(|| Error::OutOfRange {
         quantity: "Riccati R (positive definite)",
         value: r.symmetric_eigenvalues().min(),
         limit: Limit::Above(0.0),
