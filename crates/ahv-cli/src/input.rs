@@ -3,7 +3,19 @@
 //! reader so that not even a file that grows while it is read can exceed it.
 
 use std::io::Read as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The files this run has read, canonical: an output may not overwrite one of them.
+static READ: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Whether `path` is a file this run has read (by its canonical path).
+pub fn was_read(path: &Path) -> bool {
+    let Ok(p) = std::fs::canonicalize(path) else {
+        return false;
+    };
+    READ.lock().map(|r| r.contains(&p)).unwrap_or(false)
+}
 
 /// The bytes of `path`, a `what` (e.g. "vehicle file"), at most `limit` bytes.
 ///
@@ -32,6 +44,9 @@ pub fn read(path: &Path, what: &str, limit: u64) -> anyhow::Result<Vec<u8>> {
         .map_err(|e| bad(e.to_string()))?;
     if bytes.len() as u64 > limit {
         return Err(bad(format!("larger than the {limit} bytes accepted")));
+    }
+    if let (Ok(p), Ok(mut r)) = (std::fs::canonicalize(path), READ.lock()) {
+        r.push(p);
     }
     Ok(bytes)
 }

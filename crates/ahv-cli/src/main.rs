@@ -159,6 +159,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            output::remove_empty_outputs();
             eprintln!("error: {e:#}");
             if e.downcast_ref::<ahv::Error>().is_some() || e.downcast_ref::<BadInput>().is_some() {
                 ExitCode::from(2)

@@ -30,6 +30,12 @@ fn target(path: &Path) -> anyhow::Result<Target> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
     }
+    if crate::input::was_read(path) {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "cannot write '{}': it is an input of this run",
+            path.display()
+        )));
+    }
     if let Ok(meta) = fs::symlink_metadata(path) {
         let t = meta.file_type();
         let refuse = |why: &str| {
@@ -126,8 +132,28 @@ pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Output folders this run made ([`output_dir`]).
+static MADE: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes the output folders this run made that are still empty: called when a run fails,
+/// so that it leaves no empty DIR behind.
+pub fn remove_empty_outputs() {
+    if let Ok(made) = MADE.lock() {
+        for d in made.iter() {
+            // Fails, as it should, on a folder that holds anything.
+            let _ = fs::remove_dir(d);
+        }
+    }
+}
+
 /// Makes the output folder `dir` (with its parents), refusing an existing file or link there.
 pub fn output_dir(dir: &Path) -> anyhow::Result<()> {
+    // A folder this run makes is removed again if it stays empty (a failed run).
+    if !dir.exists() {
+        if let Ok(mut made) = MADE.lock() {
+            made.push(dir.to_path_buf());
+        }
+    }
     if let Ok(meta) = fs::symlink_metadata(dir)
         && !meta.is_dir()
     {

@@ -1296,6 +1296,25 @@ fn outputs_respect_devices_links_and_folders() {
             .unwrap()
             .contains("not a folder")
     );
+    // An output that is an input of the same run is refused, the input untouched.
+    let v = scratch("in-and-out.toml");
+    let text = stdout(&["vehicle", "default"]);
+    std::fs::write(&v, &text).unwrap();
+    let o = ahv()
+        .args(["geometry", "export", "--format", "stl", "--vehicle"])
+        .arg(&v)
+        .arg("--out")
+        .arg(&v)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    assert!(
+        String::from_utf8(o.stderr)
+            .unwrap()
+            .contains("an input of this run")
+    );
+    assert_eq!(std::fs::read_to_string(&v).unwrap(), text);
 }
 
 /// A database is its four files, all or none: an output that must be refused (here the

@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::description::Description;
 use crate::error::Result;
 use crate::linear::{Analysis, INPUT_NAMES, analyse, state_names};
-use crate::study::{AnyModel, Physics, check_count, command, sweep_text};
+use crate::study::{AnyModel, Physics, command, sweep_text};
 use crate::trim::{Trim, trim};
 
 /// Trim at one condition, then linearize and analyse.
@@ -319,6 +319,9 @@ pub struct PoleZero {
     pub physics: Physics,
 }
 
+/// Most points a pole-zero sweep may hold.
+pub const MAX_SWEEP_POINTS: f64 = 1e4;
+
 impl PoleZeroRequest {
     /// Analyses every point in parallel; a point that does not trim is skipped with its
     /// reason.
@@ -326,7 +329,12 @@ impl PoleZeroRequest {
     /// # Errors
     /// An empty or oversized sweep, an invalid model, or no point that can be analysed.
     pub fn run(&self, d: &Description) -> Result<PoleZero> {
-        check_count("pole-zero sweep points", self.values.len())?;
+        // Each point is a trim and a linearization (tens of ms): 10⁴ is minutes, 10⁵ an hour.
+        crate::error::check(
+            "pole-zero sweep points",
+            self.values.len() as f64,
+            crate::error::Limit::Within(1.0, MAX_SWEEP_POINTS),
+        )?;
         let m = AnyModel::new(d, &self.physics)?;
         let all: Vec<(f64, f64, Result<LinearResult>)> = self
             .values
