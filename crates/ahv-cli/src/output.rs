@@ -149,10 +149,10 @@ pub fn remove_empty_outputs() {
 /// Makes the output folder `dir` (with its parents), refusing an existing file or link there.
 pub fn output_dir(dir: &Path) -> anyhow::Result<()> {
     // A folder this run makes is removed again if it stays empty (a failed run).
-    if !dir.exists() {
-        if let Ok(mut made) = MADE.lock() {
-            made.push(dir.to_path_buf());
-        }
+    if !dir.exists()
+        && let Ok(mut made) = MADE.lock()
+    {
+        made.push(dir.to_path_buf());
     }
     if let Ok(meta) = fs::symlink_metadata(dir)
         && !meta.is_dir()
