@@ -1327,22 +1327,22 @@ fn database_files_are_written_all_or_nothing() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("db.csv");
     std::os::unix::fs::symlink("/nowhere", dir.join("db.arrow")).unwrap();
-    let out = ahv()
-        .args([
+    let database = |holdout: &str| {
+        let mut c = ahv();
+        c.args([
             "database",
             "--grid",
             "trim",
             "--levels",
             "2",
-            "--holdout",
-            "0",
+            "--viscous",
+            "off",
         ])
-        .args(["--viscous", "off", "--out"])
-        .arg(&csv)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
+        .args(["--holdout", holdout, "--out"])
+        .arg(&csv);
+        c
+    };
+    let out = database("0").assert().code(2).get_output().clone();
     assert!(
         String::from_utf8(out.stderr)
             .unwrap()
@@ -1358,20 +1358,7 @@ fn database_files_are_written_all_or_nothing() {
         "only the link: {left:?}"
     );
     std::fs::remove_file(dir.join("db.arrow")).unwrap();
-    ahv()
-        .args([
-            "database",
-            "--grid",
-            "trim",
-            "--levels",
-            "2",
-            "--holdout",
-            "3",
-        ])
-        .args(["--viscous", "off", "--out"])
-        .arg(&csv)
-        .assert()
-        .success();
+    database("3").assert().success();
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
