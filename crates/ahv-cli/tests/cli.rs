@@ -21,6 +21,15 @@ fn stdout(args: &[&str]) -> String {
     String::from_utf8(out).unwrap()
 }
 
+/// Runs `c`, which must be refused: exit code 2 and one line on stderr, which it returns.
+fn refused(c: &mut Command) -> String {
+    let out = c.assert().code(2).get_output().clone();
+    assert!(out.stdout.is_empty(), "a refusal writes nothing to stdout");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    err
+}
+
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("ahv-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -1284,35 +1293,27 @@ fn outputs_respect_devices_links_and_folders() {
     assert_eq!(std::fs::read(&target).unwrap(), b"keep");
     let obj = stdout(&["geometry", "export", "--format", "obj", "--out", "-"]);
     assert!(obj.starts_with("# ahv mesh"));
-    let o = ahv()
-        .args(["trim-map", "--mach", "8", "--altitude", "25000", "--out"])
-        .arg(&target)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
     assert!(
-        String::from_utf8(o.stderr)
-            .unwrap()
-            .contains("not a folder")
+        refused(
+            ahv()
+                .args(["trim-map", "--mach", "8", "--altitude", "25000", "--out"])
+                .arg(&target)
+        )
+        .contains("not a folder")
     );
     // An output that is an input of the same run is refused, the input untouched.
     let v = scratch("in-and-out.toml");
     let text = stdout(&["vehicle", "default"]);
     std::fs::write(&v, &text).unwrap();
-    let o = ahv()
-        .args(["geometry", "export", "--format", "stl", "--vehicle"])
-        .arg(&v)
-        .arg("--out")
-        .arg(&v)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
     assert!(
-        String::from_utf8(o.stderr)
-            .unwrap()
-            .contains("an input of this run")
+        refused(
+            ahv()
+                .args(["geometry", "export", "--format", "stl", "--vehicle"])
+                .arg(&v)
+                .arg("--out")
+                .arg(&v)
+        )
+        .contains("an input of this run")
     );
     assert_eq!(std::fs::read_to_string(&v).unwrap(), text);
 }
@@ -1342,12 +1343,7 @@ fn database_files_are_written_all_or_nothing() {
         .arg(&csv);
         c
     };
-    let out = database("0").assert().code(2).get_output().clone();
-    assert!(
-        String::from_utf8(out.stderr)
-            .unwrap()
-            .contains("symbolic link")
-    );
+    assert!(refused(&mut database("0")).contains("symbolic link"));
     let left: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
