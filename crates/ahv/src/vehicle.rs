@@ -11,7 +11,7 @@
 use crate::aero::{AeroModel, FlowCondition};
 use crate::atmosphere::us76;
 use crate::description::Description;
-use crate::error::Result;
+use crate::error::{Limit, Result, check};
 use crate::geometry::Geometry;
 use crate::mass::MassProperties;
 use crate::model::{Forces, Gravity, Model, equations_of_motion, index};
@@ -334,8 +334,25 @@ impl Vehicle {
         )
     }
 
+    /// A state of 5 + 2n finite entries and finite controls, else the typed error naming
+    /// which: every public path of the model starts here.
+    fn check_state<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<()> {
+        let n = (crate::model::index::RIGID + 2 * self.options.modes) as f64;
+        check(
+            "state length (5 + 2 modes)",
+            x.len() as f64,
+            Limit::Within(n, n),
+        )?;
+        for v in x {
+            check("state entry", v.re(), Limit::Finite)?;
+        }
+        check("elevator δe (rad)", u[0].re(), Limit::Finite)?;
+        check("fuel equivalence ratio δT", u[1].re(), Limit::Finite)
+    }
+
     /// `fast`: in `f64`, the panel sums (skin friction included) come from the batch kernel.
     fn forces_with<T: Scalar>(&self, x: &[T], u: &[T; 2], fast: bool) -> Result<Forces<T>> {
+        self.check_state(x, u)?;
         let a = self.airframe(x, u, fast)?;
         self.forces_from(a, x, u)
     }
@@ -498,6 +515,17 @@ impl Vehicle {
         directions: &[(Vec<f64>, [f64; 2])],
     ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
         use crate::model::index::*;
+        self.check_state(x, u)?;
+        for (dx, du) in directions {
+            check(
+                "direction length (as many as the states)",
+                dx.len() as f64,
+                Limit::Within(x.len() as f64, x.len() as f64),
+            )?;
+            for &v in dx.iter().chain(du) {
+                check("direction component", v, Limit::Finite)?;
+            }
+        }
         use num_dual::Dual64;
         let n = self.options.modes;
         let moves = |j: usize| directions[j].0[V] != 0.0 || directions[j].0[H] != 0.0;

@@ -144,3 +144,50 @@ fn taylor_maccoll_under_wild_arguments() {
         }
     }
 }
+
+/// The coupled vehicle and what runs on it, under hostile states, controls and conditions:
+/// ẋ, the flight outputs, trim, the stepper.
+mod vehicle {
+    use super::*;
+    use ahv::description::Description;
+    use ahv::model::Model;
+    use ahv::study::{AnyModel, Physics};
+    use std::sync::OnceLock;
+
+    fn model() -> &'static AnyModel {
+        static M: OnceLock<AnyModel> = OnceLock::new();
+        M.get_or_init(|| {
+            let physics = Physics::full(ahv::vehicle::Options::default().with_viscous(false));
+            AnyModel::new(&Description::default_vehicle(), &physics).unwrap()
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        #[test]
+        fn derivatives_and_outputs(
+            x in prop::collection::vec(wild(), 0..9), de in wild(), fer in wild(),
+            level in prop::bool::ANY,
+        ) {
+            let m = model();
+            // Half the cases near level flight at Mach 8, one entry wild.
+            let x = if level && !x.is_empty() {
+                let mut s = vec![2387.0, 0.06, 0.0, 0.06, 25_000.0, 0.0, 0.0];
+                s[x.len() % 7] = x[0];
+                s
+            } else {
+                x
+            };
+            finite_or_error!(m.derivatives_f64(&x, &[de, fer]), |d| d);
+            finite_or_error!(m.outputs(&x, &[de, fer]), |o| vec![o.mach, o.dynamic_pressure,
+                o.thrust, o.lift, o.drag, o.moment, o.thrust_coefficient, o.lift_to_drag]);
+        }
+
+        #[test]
+        fn trim_at_any_condition(mach in wild(), altitude in wild()) {
+            finite_or_error!(ahv::trim::trim(model(), mach, altitude),
+                |t| [t.state.clone(), vec![t.alpha, t.elevator, t.fer]].concat());
+        }
+    }
+}
