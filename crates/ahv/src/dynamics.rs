@@ -56,11 +56,7 @@ fn axpy(x: &[f64], h: f64, ks: &[(&[f64], f64)]) -> Vec<f64> {
 pub fn rk4_step(f: &mut Rhs<'_>, t: f64, x: &[f64], h: f64) -> Result<Vec<f64>> {
     let mut g = |t: f64, x: &[f64]| -> Result<Vec<f64>> {
         let k = f(t, x)?;
-        check(
-            "derivatives (as many as the states)",
-            k.len() as f64,
-            Limit::Within(x.len() as f64, x.len() as f64),
-        )?;
+        crate::error::check_len("derivatives (as many as the states)", k.len(), x.len())?;
         for &v in &k {
             check("state derivative", v, Limit::Finite)?;
         }

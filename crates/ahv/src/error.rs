@@ -227,6 +227,17 @@ pub struct TrimLimit {
 /// `Result` with the library's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Checks that a slice has the `expected` length, or names it in an [`Error::OutOfRange`]
+/// with the length found.
+#[inline]
+pub(crate) fn check_len(quantity: &'static str, len: usize, expected: usize) -> Result<()> {
+    check(
+        quantity,
+        len as f64,
+        Limit::Within(expected as f64, expected as f64),
+    )
+}
+
 /// Checks `value` against `limit`, or names it in an [`Error::OutOfRange`].
 #[inline]
 pub(crate) fn check(quantity: &'static str, value: f64, limit: Limit) -> Result<()> {

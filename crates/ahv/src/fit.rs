@@ -149,10 +149,10 @@ impl Polynomial {
 /// # Errors
 /// Slices of different lengths; a non-finite value in either.
 pub fn relative_error(actual: &[f64], fitted: &[f64]) -> Result<f64> {
-    check(
+    crate::error::check_len(
         "fitted values (as many as the actual ones)",
-        fitted.len() as f64,
-        Limit::Within(actual.len() as f64, actual.len() as f64),
+        fitted.len(),
+        actual.len(),
     )?;
     for &v in actual.iter().chain(fitted) {
         check("value compared by eq. 39", v, Limit::Finite)?;

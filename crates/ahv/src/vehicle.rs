@@ -11,7 +11,7 @@
 use crate::aero::{AeroModel, FlowCondition};
 use crate::atmosphere::us76;
 use crate::description::Description;
-use crate::error::{Limit, Result, check};
+use crate::error::{Limit, Result, check, check_len};
 use crate::geometry::Geometry;
 use crate::mass::MassProperties;
 use crate::model::{Forces, Gravity, Model, equations_of_motion, index};
@@ -337,12 +337,8 @@ impl Vehicle {
     /// A state of 5 + 2n finite entries and finite controls, else the typed error naming
     /// which: every public path of the model starts here.
     fn check_state<T: Scalar>(&self, x: &[T], u: &[T; 2]) -> Result<()> {
-        let n = (crate::model::index::RIGID + 2 * self.options.modes) as f64;
-        check(
-            "state length (5 + 2 modes)",
-            x.len() as f64,
-            Limit::Within(n, n),
-        )?;
+        let n = crate::model::index::RIGID + 2 * self.options.modes;
+        check_len("state length (5 + 2 modes)", x.len(), n)?;
         for v in x {
             check("state entry", v.re(), Limit::Finite)?;
         }
@@ -517,10 +513,10 @@ impl Vehicle {
         use crate::model::index::*;
         self.check_state(x, u)?;
         for (dx, du) in directions {
-            check(
+            check_len(
                 "direction length (as many as the states)",
-                dx.len() as f64,
-                Limit::Within(x.len() as f64, x.len() as f64),
+                dx.len(),
+                x.len(),
             )?;
             for &v in dx.iter().chain(du) {
                 check("direction component", v, Limit::Finite)?;

@@ -152,8 +152,7 @@ impl<M: Model> Simulator<M> {
     /// # Errors
     /// A state of the wrong length or not finite; controls outside the limits.
     pub fn restore(&mut self, state: SimulatorState) -> Result<()> {
-        let n = self.model.states() as f64;
-        check("state length", state.x.len() as f64, Limit::Within(n, n))?;
+        crate::error::check_len("state length", state.x.len(), self.model.states())?;
         check("time (s)", state.time, Limit::Finite)?;
         for (&v, name) in state
             .x
