@@ -856,9 +856,7 @@ fn database_fit_and_fitted_trim_work_together_and_are_deterministic() {
         ),
     ];
     for (args, needle) in cases {
-        let out = ahv().args(&args).assert().code(2).get_output().clone();
-        let err = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        let err = refused(ahv().args(&args));
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
@@ -953,9 +951,7 @@ fn linearize_exports_the_state_space_and_the_pole_structure() {
         ),
         (vec!["linearize", "--mach", "8", "--format", "xml"], "xml"),
     ] {
-        let out = ahv().args(&args).assert().code(2).get_output().clone();
-        let err = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        let err = refused(ahv().args(&args));
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
@@ -1212,9 +1208,7 @@ fn hostile_files_and_streams_are_one_line_errors() {
         ),
     ];
     for (args, needle) in cases {
-        let out = ahv().args(&args).assert().code(2).get_output().clone();
-        let err = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        let err = refused(ahv().args(&args));
         assert!(err.contains(needle), "{args:?}: {err}");
     }
     // A path that is not UTF-8 is reported, lossily, in JSON: no panic.
