@@ -30,10 +30,17 @@ fn refused(c: &mut Command) -> String {
     err
 }
 
+/// A path in this run's scratch folder, under cargo's target folder (not the system's /tmp,
+/// where every earlier run's files would stay): emptied when the run first asks for it.
 fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("ahv-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    static DIR: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli");
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    })
+    .join(name)
 }
 
 #[test]
@@ -1213,7 +1220,7 @@ fn hostile_files_and_streams_are_one_line_errors() {
     }
     // A path that is not UTF-8 is reported, lossily, in JSON: no panic.
     use std::os::unix::ffi::OsStrExt;
-    let odd = std::env::temp_dir().join(std::ffi::OsStr::from_bytes(b"ahv-\xff.toml"));
+    let odd = scratch("").join(std::ffi::OsStr::from_bytes(b"ahv-\xff.toml"));
     std::fs::write(&odd, stdout(&["vehicle", "default"])).unwrap();
     let out = ahv()
         .args(["vehicle", "check", "--json"])
@@ -1267,7 +1274,7 @@ fn outputs_respect_devices_links_and_folders() {
     let link = scratch("link.stl");
     let _ = std::fs::remove_file(&link);
     std::os::unix::fs::symlink(&target, &link).unwrap();
-    let folder = std::env::temp_dir();
+    let folder = scratch("");
     for (out, needle) in [
         (link.to_str().unwrap(), "symbolic link"),
         (folder.to_str().unwrap(), "is a folder"),
