@@ -182,6 +182,15 @@ pub enum Error {
         /// Which result.
         quantity: &'static str,
     },
+    /// A derivative asked for does not exist at this point: the result changes its form
+    /// (not only its value) under a small change of the parameters.
+    #[error("{quantity} is not differentiable here: {reason}")]
+    NotDifferentiable {
+        /// What would be differentiated.
+        quantity: &'static str,
+        /// Why it is not.
+        reason: String,
+    },
     /// A model or method does not provide what was asked of it.
     #[error("{what} is not provided")]
     Unsupported {

@@ -34,6 +34,7 @@ pub mod linalg;
 pub mod linear;
 pub mod mass;
 pub mod model;
+pub mod parameters;
 pub mod propulsion;
 pub mod scalar;
 mod solve;

@@ -204,6 +204,23 @@ impl Mesh {
         Ok(mesh)
     }
 
+    /// The mesh of a lofted shell.
+    pub(crate) fn from_shell(shell: super::loft::Shell<f64>) -> Mesh {
+        let mut mesh = Mesh {
+            vertices: shell.vertices,
+            ..Mesh::default()
+        };
+        for ((&t, &component), &running) in shell
+            .triangles
+            .iter()
+            .zip(&shell.component)
+            .zip(&shell.running)
+        {
+            mesh.push_triangle(t, component, running);
+        }
+        mesh
+    }
+
     /// Appends a triangle with its tag and running length, computing area, centroid and
     /// normal from the vertices.
     pub(crate) fn push_triangle(&mut self, t: [u32; 3], component: Component, running: f64) {

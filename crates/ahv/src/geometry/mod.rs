@@ -21,6 +21,7 @@ mod loft;
 mod mesh;
 pub mod profile;
 pub mod stl;
+mod tangent;
 
 use std::ops::Range;
 
@@ -28,39 +29,42 @@ pub use check::MeshCheck;
 pub use elevator::ElevatorShape;
 pub use mesh::{Component, Mesh, Panels};
 pub use profile::Profile;
+pub use tangent::{GeometryTangent, PanelTangent};
 
 use crate::description::Description;
 use crate::error::Result;
+use crate::parameters::{Seed, Values};
+use crate::scalar::Scalar;
 
 /// The engine flow path, for the propulsion model (Table 2 stations), in body axes.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct FlowPath {
+pub struct FlowPath<T = f64> {
     /// Forebody compression ramp angle τ1 (rad), the turning of paper eq. 36 at α = 0.
-    pub ramp_angle: f64,
+    pub ramp_angle: T,
     /// Station where the forebody shock starts: the nose (m).
-    pub ramp_start_x: f64,
+    pub ramp_start_x: T,
     /// Cowl-lip station, station 1 (m).
-    pub cowl_lip_x: f64,
+    pub cowl_lip_x: T,
     /// Cowl-lip height, the engine bottom Y_E (m).
-    pub cowl_lip_z: f64,
+    pub cowl_lip_z: T,
     /// Inlet height at the lip, forebody to cowl (m).
-    pub inlet_height: f64,
+    pub inlet_height: T,
     /// Engine width W_E (m).
-    pub width: f64,
+    pub width: T,
     /// Nozzle exit station, station 9 (m).
-    pub exit_x: f64,
+    pub exit_x: T,
     /// Exit face height (m).
-    pub exit_height: f64,
+    pub exit_height: T,
     /// Station where the external nozzle (afterbody) ends, station 10: the base (m).
-    pub afterbody_end_x: f64,
+    pub afterbody_end_x: T,
     /// Lip face area h_lip·W_E, the inlet's geometric entry (m²).
-    pub inlet_area: f64,
+    pub inlet_area: T,
     /// Combustor area A3 = A4 = inlet area / internal contraction (m²).
-    pub combustor_area: f64,
+    pub combustor_area: T,
     /// Exit face area h_exit·W_E, where the internal nozzle ends (m²), station 9.
-    pub exit_area: f64,
+    pub exit_area: T,
     /// Internal nozzle area ratio A9/A4, from the two areas above.
-    pub nozzle_area_ratio: f64,
+    pub nozzle_area_ratio: T,
 }
 
 /// The generated vehicle: mesh, engine flow path, elevator hinge and profile.
@@ -109,49 +113,14 @@ impl Geometry {
     pub fn new(d: &Description) -> Result<Geometry> {
         d.validate()?;
         let p = Profile::new(d)?;
-        let m = &d.mesh;
-        let mut mesh = body::build(&p, m);
-        let half_w = 0.5 * p.width;
-        let elevator = ElevatorShape {
-            hinge_x: p.wing_te,
-            hinge_z: p.wing_z,
-            chord: d.elevator.chord,
-            y_range: (half_w, half_w + d.elevator.span),
-            thickness: d.elevator.thickness,
-        };
-        let left = ElevatorShape {
-            y_range: (-half_w - d.elevator.span, -half_w),
-            ..elevator
-        };
-        let first_panel = mesh.panels.len();
-        let first_vertex = mesh.vertices.len();
-        mesh.append(elevator::build(&elevator, d.mesh.elevator_points));
-        mesh.append(elevator::build(&left, d.mesh.elevator_points));
-        let flow_path = FlowPath {
-            ramp_angle: p.ramp_angle,
-            ramp_start_x: 0.0,
-            cowl_lip_x: p.x_lip,
-            cowl_lip_z: p.cowl_z,
-            inlet_height: p.inlet_height(),
-            width: p.engine_width,
-            exit_x: p.x_exit,
-            exit_height: p.exit_height(),
-            afterbody_end_x: p.length,
-            inlet_area: p.inlet_height() * p.engine_width,
-            combustor_area: p.inlet_height() * p.engine_width / d.engine.internal_contraction,
-            exit_area: p.exit_height() * p.engine_width,
-            nozzle_area_ratio: p.exit_height() * d.engine.internal_contraction / p.inlet_height(),
-        };
-        if flow_path.nozzle_area_ratio < 1.0 {
-            return Err(crate::Error::InvalidVehicle {
-                key: "engine.internal_contraction",
-                value: d.engine.internal_contraction,
-                constraint: format!(
-                    "≥ inlet height / exit height = {:.4} (the internal nozzle must diverge)",
-                    p.inlet_height() / p.exit_height()
-                ),
-            });
-        }
+        let (right, left) = elevators(&p, d, &Values);
+        let mut shell = body::build(&p, &d.mesh);
+        let (first_panel, first_vertex) = (shell.triangles.len(), shell.vertices.len());
+        shell.append(elevator::build(&right, &right, d.mesh.elevator_points));
+        shell.append(elevator::build(&left, &left, d.mesh.elevator_points));
+        let mesh = Mesh::from_shell(shell);
+        let flow_path = FlowPath::of(&p, d, &Values)?;
+        let elevator = right;
         let q = &mesh.panels;
         let reference_panels = (first_panel..q.len())
             .map(|i| [q.cx[i], q.cz[i], q.nx[i], q.nz[i]])
@@ -205,6 +174,65 @@ impl Geometry {
             p.cz[i] = hz + rz;
             (p.nx[i], p.nz[i]) = elevator::rotate_about_hinge(nx, nz, delta);
         }
+    }
+}
+
+/// The right and left elevator shapes of profile `p`, in `T`.
+fn elevators<T: Scalar>(
+    p: &Profile<T>,
+    d: &Description,
+    seed: &impl Seed<T>,
+) -> (ElevatorShape<T>, ElevatorShape<T>) {
+    let half_w = p.width * 0.5;
+    let span = seed.value("elevator.span", d.elevator.span);
+    let right = ElevatorShape {
+        hinge_x: p.wing_te,
+        hinge_z: p.wing_z,
+        chord: seed.value("elevator.chord", d.elevator.chord),
+        y_range: (half_w, half_w + span),
+        thickness: seed.value("elevator.thickness", d.elevator.thickness),
+    };
+    let left = ElevatorShape {
+        y_range: (-half_w - span, -half_w),
+        ..right
+    };
+    (right, left)
+}
+
+impl<T: Scalar> FlowPath<T> {
+    /// The flow path of profile `p` and the engine of `d`, in `T`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidVehicle`](crate::Error::InvalidVehicle) for an internal contraction
+    /// that makes the internal nozzle converge.
+    fn of(p: &Profile<T>, d: &Description, seed: &impl Seed<T>) -> Result<FlowPath<T>> {
+        let contraction = seed.value("engine.internal_contraction", d.engine.internal_contraction);
+        let flow_path = FlowPath {
+            ramp_angle: p.ramp_angle,
+            ramp_start_x: T::cst(0.0),
+            cowl_lip_x: p.x_lip,
+            cowl_lip_z: p.cowl_z,
+            inlet_height: p.inlet_height(),
+            width: p.engine_width,
+            exit_x: p.x_exit,
+            exit_height: p.exit_height(),
+            afterbody_end_x: p.length,
+            inlet_area: p.inlet_height() * p.engine_width,
+            combustor_area: p.inlet_height() * p.engine_width / contraction,
+            exit_area: p.exit_height() * p.engine_width,
+            nozzle_area_ratio: p.exit_height() * contraction / p.inlet_height(),
+        };
+        if flow_path.nozzle_area_ratio.re() < 1.0 {
+            return Err(crate::Error::InvalidVehicle {
+                key: "engine.internal_contraction",
+                value: d.engine.internal_contraction,
+                constraint: format!(
+                    "≥ inlet height / exit height = {:.4} (the internal nozzle must diverge)",
+                    (p.inlet_height() / p.exit_height()).re()
+                ),
+            });
+        }
+        Ok(flow_path)
     }
 }
 
