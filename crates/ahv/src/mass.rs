@@ -14,57 +14,93 @@
 //! The beam's modes with this m(x) are in [`crate::structure`].
 
 use crate::description::Description;
+use crate::parameters::{Seed, Values};
+use crate::scalar::Scalar;
 
 /// Mass, c.g. and pitch inertia of a vehicle.
+/// In `T`: plain numbers, or dual numbers carrying derivatives with respect to the vehicle's
+/// parameters ([`Distribution::seeded`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct MassProperties {
+pub struct MassProperties<T = f64> {
     /// Total mass (kg).
     #[serde(rename = "mass_kg")]
-    pub mass: f64,
+    pub mass: T,
     /// c.g. station (m from the nose).
     #[serde(rename = "x_cg_m")]
-    pub x_cg: f64,
+    pub x_cg: T,
     /// c.g. height (m, up).
     #[serde(rename = "z_cg_m")]
-    pub z_cg: f64,
+    pub z_cg: T,
     /// Pitch moment of inertia about the c.g. (kg m²).
     #[serde(rename = "pitch_inertia_kg_m2")]
-    pub pitch_inertia: f64,
+    pub pitch_inertia: T,
 }
 
-/// The mass distribution along the body.
+/// The mass distribution along the body, in `T`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Distribution {
+pub struct Distribution<T = f64> {
     /// Body length L (m).
-    pub length: f64,
+    pub length: T,
     /// Distributed mass M_d (kg).
-    pub distributed: f64,
+    pub distributed: T,
     /// Taper t.
-    pub taper: f64,
+    pub taper: T,
     /// Height of the distributed mass (m).
-    pub z: f64,
+    pub z: T,
     /// Point masses `(m_p, x_p, z_p)` (kg, m from the nose, m).
-    pub points: Vec<(f64, f64, f64)>,
+    pub points: Vec<(T, T, T)>,
 }
 
 impl Distribution {
     /// The distribution of the vehicle described by `d` (validated).
     pub fn of(d: &Description) -> Distribution {
-        let l = d.body.l;
+        Distribution::seeded(d, &Values)
+    }
+}
+
+impl<T: Scalar> Distribution<T> {
+    /// [`Distribution::of`] with the parameters read through `seed` (`body.L`, `mass.*`;
+    /// the point masses are constants).
+    pub fn seeded(d: &Description, seed: &impl Seed<T>) -> Distribution<T> {
+        let l = seed.value("body.L", d.body.l);
         Distribution {
             length: l,
-            distributed: d.mass.mass,
-            taper: d.mass.taper,
-            z: d.mass.z,
+            distributed: seed.value("mass.mass", d.mass.mass),
+            taper: seed.value("mass.taper", d.mass.taper),
+            z: seed.value("mass.z", d.mass.z),
             points: d
                 .mass
                 .points
                 .iter()
-                .map(|p| (p.mass, p.x * l, p.z))
+                .map(|p| (T::cst(p.mass), l * p.x, T::cst(p.z)))
                 .collect(),
         }
     }
 
+    /// Mass, c.g. and pitch inertia.
+    pub fn properties(&self) -> MassProperties<T> {
+        let (l, md, t) = (self.length, self.distributed, self.taper);
+        let zero = T::cst(0.0);
+        let x_bar = l * (t / 6.0 + 0.5);
+        let mass = md + self.points.iter().fold(zero, |s, p| s + p.0);
+        let x_cg = (md * x_bar + self.points.iter().fold(zero, |s, p| s + p.0 * p.1)) / mass;
+        let z_cg = (md * self.z + self.points.iter().fold(zero, |s, p| s + p.0 * p.2)) / mass;
+        let own = md * l * l * (-(t * t) / 36.0 + 1.0 / 12.0);
+        let pitch_inertia = own
+            + md * ((x_bar - x_cg).powi(2) + (self.z - z_cg).powi(2))
+            + self.points.iter().fold(zero, |s, &(m, x, z)| {
+                s + m * ((x - x_cg).powi(2) + (z - z_cg).powi(2))
+            });
+        MassProperties {
+            mass,
+            x_cg,
+            z_cg,
+            pitch_inertia,
+        }
+    }
+}
+
+impl Distribution {
     /// Mass per length m(x) (kg/m) at `x` (m from the nose).
     pub fn line_density(&self, x: f64) -> f64 {
         let l = self.length;
@@ -80,29 +116,6 @@ impl Distribution {
     /// are the analytic free–free ones.
     pub fn is_uniform(&self) -> bool {
         self.taper == 0.0 && self.points.is_empty()
-    }
-
-    /// Mass, c.g. and pitch inertia.
-    pub fn properties(&self) -> MassProperties {
-        let (l, md, t) = (self.length, self.distributed, self.taper);
-        let x_bar = l * (0.5 + t / 6.0);
-        let mass = md + self.points.iter().map(|p| p.0).sum::<f64>();
-        let x_cg = (md * x_bar + self.points.iter().map(|p| p.0 * p.1).sum::<f64>()) / mass;
-        let z_cg = (md * self.z + self.points.iter().map(|p| p.0 * p.2).sum::<f64>()) / mass;
-        let own = md * l * l * (1.0 / 12.0 - t * t / 36.0);
-        let pitch_inertia = own
-            + md * ((x_bar - x_cg).powi(2) + (self.z - z_cg).powi(2))
-            + self
-                .points
-                .iter()
-                .map(|&(m, x, z)| m * ((x - x_cg).powi(2) + (z - z_cg).powi(2)))
-                .sum::<f64>();
-        MassProperties {
-            mass,
-            x_cg,
-            z_cg,
-            pitch_inertia,
-        }
     }
 }
 

@@ -125,6 +125,14 @@ impl<const D: usize> Seed<DualSVec64<D>> for Directions<'_, D> {
     }
 }
 
+/// The derivative parts of a dual number of [`Directions`], zeros where it carries none.
+pub fn parts<const D: usize>(x: &DualSVec64<D>) -> [f64; D] {
+    x.eps
+        .0
+        .as_ref()
+        .map_or([0.0; D], |m| std::array::from_fn(|j| m[j]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

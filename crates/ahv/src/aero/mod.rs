@@ -26,7 +26,7 @@
 //! # Ok::<(), ahv::Error>(())
 //! ```
 
-mod kernel;
+pub(crate) mod kernel;
 pub mod pressure;
 
 use std::ops::Range;
@@ -730,6 +730,8 @@ impl AeroModel {
                 cl: fn_ * ca - fa * sa - k.cd * da,
                 cd: fn_ * sa + fa * ca + k.cl * da,
                 cm: my,
+                ca: fa,
+                cn: fn_,
                 modal: pass.modal.iter().map(|r| r.d[j] / s).collect(),
             }
         });
@@ -959,6 +961,8 @@ pub(crate) struct CoefficientTangent {
     pub cl: f64,
     pub cd: f64,
     pub cm: f64,
+    pub ca: f64,
+    pub cn: f64,
     /// Of each generalised-force coefficient.
     pub modal: Vec<f64>,
 }

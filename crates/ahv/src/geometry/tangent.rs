@@ -246,10 +246,7 @@ fn panel<T: Scalar>(a: [T; 3], b: [T; 3], c: [T; 3], running: T) -> [T; 8] {
 
 /// The derivative parts of a dual number, zeros where it carries none.
 fn eps(x: &DualSVec64<CHUNK>) -> [f64; CHUNK] {
-    x.eps
-        .0
-        .as_ref()
-        .map_or([0.0; CHUNK], |m| std::array::from_fn(|j| m[j]))
+    crate::parameters::parts(x)
 }
 
 impl Default for FlowPath {

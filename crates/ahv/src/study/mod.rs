@@ -26,6 +26,7 @@ pub mod geometry;
 pub mod linear;
 pub mod open_loop;
 pub mod physics;
+pub mod sensitivity;
 pub mod simulate;
 pub mod simulator;
 pub mod structure;

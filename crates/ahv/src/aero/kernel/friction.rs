@@ -5,8 +5,6 @@
 //! [`Viscous::new`]. A fixed wall is evaluated here; a radiative-equilibrium wall solves
 //! its wall temperature per lane with the scalar solver.
 
-use wide::f64x4;
-
 use super::shock::{Cubic, normal_ratios};
 use crate::atmosphere::{R_AIR, SUTHERLAND_BETA, SUTHERLAND_S};
 use crate::gas::{DETACH_BLEND, DETACH_MARGIN, Gas};
@@ -158,11 +156,10 @@ impl<L: Lane> Terms<'_, L> {
 
     /// Skin-friction coefficient on edge dynamic pressure of panels at running length `x`
     /// on a wall at `wall` (K) ([`crate::thermal::friction`]).
-    pub(super) fn friction(&self, e: &Edge<L>, x: f64x4, wall: f64) -> L {
+    pub(super) fn friction(&self, e: &Edge<L>, x: L, wall: f64) -> L {
         let bl: &BoundaryLayer = &self.thermal.boundary_layer;
         let gas_g = 1.4;
         let ln10 = std::f64::consts::LN_10;
-        let x = L::cst(x);
         let t15 = e.temperature * e.temperature.sqrt();
         let mu_e = t15 * SUTHERLAND_BETA / (e.temperature + SUTHERLAND_S);
         let reynolds = e.density * e.velocity * x / mu_e;

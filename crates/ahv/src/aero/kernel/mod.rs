@@ -409,15 +409,24 @@ pub(crate) struct Seeds<'a> {
     pub pressure: [f64; N],
     pub temperature: [f64; N],
     pub speed: [f64; N],
+    /// The panels' geometry (per mesh panel, undeflected elevators), the elevator hinge line
+    /// `(x, z)` and the moment reference point, changing along each direction: the vehicle's
+    /// parameters ([`crate::geometry::Geometry::tangents`]). A pass with any of them runs its
+    /// physics in all directions (the running length enters the friction beside sin δ).
+    pub geometry: [Option<&'a crate::geometry::PanelTangent>; N],
+    pub hinge: [(f64, f64); N],
+    pub moment: [[f64; 3]; N],
 }
 
 impl Seeds<'_> {
-    /// Whether a direction moves the freestream.
+    /// Whether a direction moves the freestream or the panels' running lengths: the physics
+    /// must then run in all directions.
     pub(crate) fn moves_freestream(&self) -> bool {
         [self.mach, self.pressure, self.temperature, self.speed]
             .iter()
             .flatten()
             .any(|&v| v != 0.0)
+            || self.geometry.iter().any(Option::is_some)
     }
 }
 
@@ -469,6 +478,13 @@ pub(crate) fn integrate<L: Lane>(
     let dir = [ca * cb, k::<L>(sb), sa * cb];
     let elevator = L::seeded(splat(c.elevator), |j| splat(seeds.elevator[j]));
     let (se, ce) = elevator.sin_cos();
+    let geometric = seeds.geometry.iter().any(Option::is_some);
+    let hinge = (
+        L::seeded(splat(hinge.0), |j| splat(seeds.hinge[j].0)),
+        L::seeded(splat(hinge.1), |j| splat(seeds.hinge[j].1)),
+    );
+    let moment: [L; 3] =
+        std::array::from_fn(|a| L::seeded(splat(moment[a]), |j| splat(seeds.moment[j][a])));
     let mut used = 0;
     let mut shear_acc = [k::<L>(0.0); 6];
     // Lane sums of the generalised forces, reduced once at the end.
@@ -479,10 +495,37 @@ pub(crate) fn integrate<L: Lane>(
         let wall = friction.and_then(|v| v.fixed_wall(grp.component));
         for i in grp.range.clone().step_by(LANES) {
             let load = |v: &Vec<f64>| f64x4::new([v[i], v[i + 1], v[i + 2], v[i + 3]]);
-            let lane = |v: &Vec<f64>| L::cst(load(v));
             let area = load(&b.area);
-            let (mut rx, ry, mut rz) = (lane(&b.c[0]), lane(&b.c[1]), lane(&b.c[2]));
-            let (mut nx, ny, mut nz) = (lane(&b.n[0]), lane(&b.n[1]), lane(&b.n[2]));
+            // Per direction, a panel quantity's change (mesh order, gathered; none on the
+            // padding, whose area is zero).
+            let live = area.simd_gt(splat(0.0));
+            let moved = |j: usize, of: &dyn Fn(&crate::geometry::PanelTangent) -> &Vec<f64>| {
+                seeds.geometry[j].map_or(splat(0.0), |t| {
+                    let f = of(t);
+                    live.select(
+                        f64x4::new([0, 1, 2, 3].map(|l| f[b.source[i + l]])),
+                        splat(0.0),
+                    )
+                })
+            };
+            let lane = |v: &Vec<f64>, of: &dyn Fn(&crate::geometry::PanelTangent) -> &Vec<f64>| {
+                if geometric {
+                    L::seeded(load(v), |j| moved(j, of))
+                } else {
+                    L::cst(load(v))
+                }
+            };
+            let (mut rx, ry, mut rz) = (
+                lane(&b.c[0], &|t| &t.c[0]),
+                lane(&b.c[1], &|t| &t.c[1]),
+                lane(&b.c[2], &|t| &t.c[2]),
+            );
+            let (mut nx, ny, mut nz) = (
+                lane(&b.n[0], &|t| &t.n[0]),
+                lane(&b.n[1], &|t| &t.n[1]),
+                lane(&b.n[2], &|t| &t.n[2]),
+            );
+            let area_lane = lane(&b.area, &|t| &t.area);
             if grp.elevator {
                 // Rotation about the hinge line by δe (trailing edge down positive).
                 let (x, z) = (rx - hinge.0, rz - hinge.1);
@@ -533,7 +576,7 @@ pub(crate) fn integrate<L: Lane>(
                 let over = sv.simd_gt(splat(t.detached_sin)) & sv.simd_gt(splat(0.0));
                 sums.detached += (live & over).to_bitmask().count_ones() as usize;
             }
-            let scale = -cp * L::cst(area);
+            let scale = -cp * area_lane;
             let (mut fx, mut fy, mut fz) = (nx * scale, ny * scale, nz * scale);
             let (ax, ay, az) = (rx - moment[0], ry - moment[1], rz - moment[2]);
             for (sum, row) in modal.iter_mut().zip(modes) {
@@ -542,7 +585,13 @@ pub(crate) fn integrate<L: Lane>(
             }
             if let Some(v) = friction {
                 let edge = v.edge(d, cp_i);
-                let x = load(&b.running_length);
+                let x = <L::Inner as Lane>::seeded(load(&b.running_length), |j| {
+                    if L::FREESTREAM {
+                        moved(j, &|t| &t.running_length)
+                    } else {
+                        splat(0.0)
+                    }
+                });
                 let cf = match wall {
                     Some(tw) => v.friction(&edge, x, tw),
                     None => {
@@ -573,7 +622,7 @@ pub(crate) fn integrate<L: Lane>(
                 let scale = L::select(
                     norm.v().simd_lt(splat(1e-12)),
                     k(0.0),
-                    shear * L::cst(area) / norm,
+                    shear * area_lane / norm,
                 );
                 let (sx, sy, sz) = (tx * scale, ty * scale, tz * scale);
                 shear_acc[0] += sx;
