@@ -1461,3 +1461,45 @@ fn stl_bodies_warn_about_defects_and_unsuited_methods() {
         "{err}"
     );
 }
+
+#[test]
+fn geometric_sensitivity_gives_every_parameter_and_refuses_unknown_keys() {
+    let out = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--viscous",
+        "off",
+        "--alpha",
+        "3",
+        "--elevator",
+        "0",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["alpha_deg"], 3.0);
+    let rows = v["parameters"].as_array().unwrap();
+    assert!(rows.len() >= 27, "{} parameters", rows.len());
+    let row = |k: &str| rows.iter().find(|r| r["key"] == k).unwrap();
+    assert!(row("body.L")["dCL"].as_f64().unwrap().is_finite());
+    assert!(
+        row("wing.x_te")["dCL"].is_null() && row("wing.x_te")["not_differentiable"].is_string()
+    );
+    // At the trim when no α is given; a subset of parameters, in order.
+    let csv = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--parameters",
+        "wing.C_W,body.L",
+        "--csv",
+    ]);
+    let keys: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(keys, ["wing.C_W", "body.L"]);
+    let err = refused(ahv().args(["sensitivity", "--geometry", "--parameters", "body.Q"]));
+    assert!(err.contains("unknown vehicle parameter 'body.Q'"), "{err}");
+    // The geometric flags need --geometry.
+    refused(ahv().args(["sensitivity", "--alpha", "3"]));
+}

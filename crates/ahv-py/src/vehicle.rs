@@ -536,6 +536,41 @@ impl Vehicle {
         py.import("json")?.call_method1("loads", (text,))
     }
 
+    /// The exact derivatives of C_L, C_D, C_m, C_A, C_N and L/D with respect to the vehicle's
+    /// parameters at one condition (`ahv sensitivity --geometry --json`), as an
+    /// `xarray.DataArray` over (parameter, coefficient); α and δe in radians, the wall at
+    /// `wall_temperature` (K) when `viscous`, `parameters` keys such as `"body.L"` (all when
+    /// `None`).
+    #[pyo3(signature = (mach, alpha, elevator=0.0, altitude=25000.0, viscous=true, wall_temperature=310.15, parameters=None))]
+    #[allow(clippy::too_many_arguments)] // the Python keyword arguments
+    fn geometric_sensitivity<'py>(
+        &self,
+        py: Python<'py>,
+        mach: f64,
+        alpha: f64,
+        elevator: f64,
+        altitude: f64,
+        viscous: bool,
+        wall_temperature: f64,
+        parameters: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = ahv::study::sensitivity::GeometricSensitivityRequest {
+            mach,
+            altitude,
+            alpha,
+            elevator,
+            viscous,
+            wall_temperature,
+            keys: parameters.unwrap_or_default(),
+        };
+        let d = &self.description;
+        let text = json(&py.detach(|| r.run(d)).py()?)?;
+        let value = py.import("json")?.call_method1("loads", (text,))?;
+        py.import("ahv._py")?
+            .getattr("sensitivity")?
+            .call1((value,))
+    }
+
     /// The beam's modes at a structural temperature (K) (`ahv structure --json`).
     #[pyo3(signature = (temperature=310.15, modes=4))]
     fn structure<'py>(

@@ -93,3 +93,39 @@ def test_a_fit_flies_and_pickles(vehicle, design):
     assert back.trim(8.0, 25_000.0).to_dict() == t.to_dict()
     paper = vehicle.model(fit="paper")
     assert "paper" in repr(paper)
+
+
+def test_geometric_sensitivity_is_a_labelled_array_equal_to_the_cli(vehicle):
+    s = vehicle.geometric_sensitivity(
+        mach=8.0, alpha=math.radians(3.0), elevator=math.radians(2.0), viscous=False
+    )
+    assert s.dims == ("parameter", "coefficient")
+    assert list(s.coefficient.values) == ["CL", "CD", "Cm", "CA", "CN", "LD"]
+    assert "body.L" in s.parameter.values and s.sel(parameter="body.L").unit == "m"
+    # The trailing edge on the base: a NaN row, and the reason.
+    assert np.isnan(s.sel(parameter="wing.x_te")).all()
+    assert "one-sided" in s.attrs["not_differentiable"]["wing.x_te"]
+    # A larger reference area divides the coefficients: dCL/dS = −CL/S exactly.
+    area = float(s.sel(parameter="reference.area").value)
+    assert float(s.sel(parameter="reference.area", coefficient="CL")) == pytest.approx(
+        -s.attrs["CL"] / area, rel=1e-12
+    )
+    path = cli_path()
+    if path is None:
+        pytest.skip("no `ahv` binary")
+    out = subprocess.run(
+        [path, "sensitivity", "--geometry", "--viscous", "off", "--alpha", "3",
+         "--elevator", "2", "--csv"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    rows = {r["key"]: r for r in csv.DictReader(io.StringIO(out))}
+    for key in ("body.L", "wing.C_W", "body.D_1F"):
+        for c in ("CL", "CD", "Cm"):
+            assert float(rows[key]["d" + c]) == pytest.approx(
+                float(s.sel(parameter=key, coefficient=c)), rel=1e-6
+            )
+    # Some parameters, in the order asked.
+    few = vehicle.geometric_sensitivity(8.0, 0.05, parameters=["wing.C_W", "body.L"])
+    assert list(few.parameter.values) == ["wing.C_W", "body.L"]

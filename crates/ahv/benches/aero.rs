@@ -1,6 +1,7 @@
 //! Panel aerodynamics: one condition on the default mesh (~10 k panels) and on a ~100 k-panel
 //! mesh, a 1000-condition sweep (parallel), a dual-number evaluation, skin friction on the
-//! generic path and in the kernel, and the exact methods (tangent wedge + Prandtl–Meyer).
+//! generic path and in the kernel, the exact methods (tangent wedge + Prandtl–Meyer), and
+//! the geometric sensitivities of the coefficients.
 //!
 //! `cargo bench -p ahv --bench aero`
 
@@ -145,5 +146,47 @@ fn aero(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, aero);
+/// Issue goal: every geometric sensitivity at one condition (27 parameters: the geometry's
+/// dual pass, the mass model's, seven tangent passes of the kernel) in ≤ 20× one inviscid
+/// evaluation of the same vehicle (`kernel, one condition` above).
+fn sensitivity(c: &mut Criterion) {
+    use ahv::study::sensitivity::GeometricSensitivityRequest;
+    let d = Description::default_vehicle();
+    let mut group = c.benchmark_group("sensitivity");
+    group.sample_size(20);
+    for viscous in [false, true] {
+        let request = GeometricSensitivityRequest {
+            mach: 8.0,
+            altitude: 25_000.0,
+            alpha: 3f64.to_radians(),
+            elevator: 2f64.to_radians(),
+            viscous,
+            wall_temperature: 310.15,
+            keys: vec![],
+        };
+        group.bench_function(
+            format!(
+                "geometric, all parameters, {}",
+                if viscous { "viscous" } else { "inviscid" }
+            ),
+            |b| b.iter(|| request.run(black_box(&d))),
+        );
+    }
+    group.bench_function("geometry tangents alone, all parameters", |b| {
+        let keys: Vec<&str> = ahv::parameters::PARAMETERS.iter().map(|p| p.key).collect();
+        b.iter(|| Geometry::tangents(black_box(&d), &keys))
+    });
+    group.bench_function(
+        "geometry and panel model alone (the request's set-up)",
+        |b| {
+            b.iter(|| {
+                let g = Geometry::new(black_box(&d)).expect("valid");
+                AeroModel::new(&g, &d)
+            })
+        },
+    );
+    group.finish();
+}
+
+criterion_group!(benches, aero, sensitivity);
 criterion_main!(benches);

@@ -191,6 +191,15 @@ pub enum Error {
         /// Why it is not.
         reason: String,
     },
+    /// A sensitivity asked with respect to a key that is no vehicle parameter.
+    #[error(
+        "unknown vehicle parameter '{key}': one of {}",
+        crate::parameters::PARAMETERS.iter().map(|p| p.key).collect::<Vec<_>>().join(", ")
+    )]
+    UnknownParameter {
+        /// The key, as given.
+        key: String,
+    },
     /// A model or method does not provide what was asked of it.
     #[error("{what} is not provided")]
     Unsupported {

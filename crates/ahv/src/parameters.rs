@@ -41,6 +41,14 @@ impl Parameter {
     pub fn by_key(key: &str) -> Option<&'static Parameter> {
         PARAMETERS.iter().find(|p| p.key == key)
     }
+
+    /// The parameter of this key.
+    ///
+    /// # Errors
+    /// [`crate::Error::UnknownParameter`], listing the keys.
+    pub fn lookup(key: &str) -> crate::Result<&'static Parameter> {
+        Parameter::by_key(key).ok_or_else(|| crate::Error::UnknownParameter { key: key.into() })
+    }
 }
 
 macro_rules! parameters {

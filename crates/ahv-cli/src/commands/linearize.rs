@@ -25,10 +25,10 @@ pub struct PointArgs {
     modes: usize,
     /// Structural temperature in K
     #[arg(long, value_name = "K", default_value = "310.15", value_parser = finite)]
-    structure_temperature: f64,
+    pub(crate) structure_temperature: f64,
     /// Skin friction (the wall at the structural temperature)
     #[arg(long, value_enum, default_value = "on")]
-    viscous: OnOff,
+    pub(crate) viscous: OnOff,
     /// Scale the modal frequencies so that the first is this many Hz (Table 5: 2)
     #[arg(long, value_name = "HZ", value_parser = finite, allow_negative_numbers = true)]
     first_mode_hz: Option<f64>,
@@ -37,7 +37,7 @@ pub struct PointArgs {
     #[arg(long, value_enum, default_value = "on")]
     engine_limits: OnOff,
     #[command(flatten)]
-    vehicle: VehicleArgs,
+    pub(crate) vehicle: VehicleArgs,
     #[command(flatten)]
     model: ModelArgs,
 }
@@ -83,7 +83,7 @@ pub struct LinearizeArgs {
 
 impl PointArgs {
     /// The physics these flags choose for vehicle `d`.
-    fn physics(&self, d: &ahv::description::Description) -> anyhow::Result<Physics> {
+    pub(crate) fn physics(&self, d: &ahv::description::Description) -> anyhow::Result<Physics> {
         let mut p = self.model.physics(
             d,
             Options::default()
@@ -252,19 +252,53 @@ pub fn run(args: &LinearizeArgs) -> anyhow::Result<()> {
 pub struct SensitivityArgs {
     /// Mach number
     #[arg(long, default_value = "8", value_parser = finite)]
-    mach: f64,
+    pub(crate) mach: f64,
     /// Geometric altitude in metres (0–86000)
     #[arg(long, value_name = "M", default_value = "25000", value_parser = finite, allow_negative_numbers = true)]
-    altitude: f64,
+    pub(crate) altitude: f64,
     #[command(flatten)]
-    point: PointArgs,
+    pub(crate) point: PointArgs,
+    /// Geometric sensitivities instead: the exact derivatives of CL, CD, Cm, CA, CN and L/D
+    /// with respect to every vehicle parameter, per unit of the parameter as the vehicle
+    /// file writes it (m, deg, kg, fraction)
+    #[arg(long)]
+    pub(crate) geometry: bool,
+    /// With --geometry: what to differentiate
+    #[arg(
+        long,
+        value_enum,
+        default_value = "coefficients",
+        requires = "geometry"
+    )]
+    pub(crate) of: crate::commands::geometric::Of,
+    /// With --geometry: angle of attack in degrees (default: the trim's)
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "geometry")]
+    pub(crate) alpha: Option<f64>,
+    /// With --geometry: elevator deflection in degrees (default: the trim's)
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "geometry")]
+    pub(crate) elevator: Option<f64>,
+    /// With --geometry: the parameters, comma-separated keys such as body.L,wing.C_W (default: all)
+    #[arg(
+        long,
+        value_name = "KEYS",
+        value_delimiter = ',',
+        requires = "geometry"
+    )]
+    pub(crate) parameters: Vec<String>,
+    /// With --geometry: print CSV
+    #[arg(long, conflicts_with = "json", requires = "geometry")]
+    pub(crate) csv: bool,
     /// Print JSON: `states, modes[{re, im, frequency_rad_s, damping, kind, participation}]`
     #[arg(long)]
-    json: bool,
+    pub(crate) json: bool,
 }
 
-/// Runs `ahv sensitivity`: the participation table alone (Tables 4–5).
+/// Runs `ahv sensitivity`: the participation table alone (Tables 4–5), or with `--geometry`
+/// the geometric sensitivities.
 pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
+    if args.geometry {
+        return crate::commands::geometric::run(args);
+    }
     let j = analysis_at(&args.point, args.mach, args.altitude)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&j.sensitivity())?);

@@ -9,6 +9,7 @@ pub mod engine;
 pub mod fit;
 pub mod flight;
 pub mod fmu;
+pub mod geometric;
 pub mod geometry;
 pub mod linearize;
 pub mod report;

@@ -49,6 +49,16 @@ class Vehicle:
     def engine(
         self, mach: float, altitude: float, alpha: float, fer: float, eta: float = 0.0
     ) -> dict[str, Any]: ...
+    def geometric_sensitivity(
+        self,
+        mach: float,
+        alpha: float,
+        elevator: float = 0.0,
+        altitude: float = 25000.0,
+        viscous: bool = True,
+        wall_temperature: float = 310.15,
+        parameters: Sequence[str] | None = None,
+    ) -> Any: ...
     def structure(self, temperature: float = 310.15, modes: int = 4) -> dict[str, Any]: ...
     def trim_map(
         self,

@@ -152,3 +152,35 @@ def frame(rows: Any):
     except ImportError as e:  # pragma: no cover
         raise ImportError("this needs pandas: pip install pandas") from e
     return pd.DataFrame(rows)
+
+
+SENSITIVITY_COLUMNS = ("dCL", "dCD", "dCm", "dCA", "dCN", "dLD")
+
+
+def sensitivity(result: dict[str, Any]):
+    """`ahv sensitivity --geometry --json` as an xarray.DataArray over (parameter,
+    coefficient): NaN where a derivative does not exist (the reason in
+    `attrs["not_differentiable"]`); the coefficients at the condition in `attrs`."""
+    import xarray as xr
+
+    rows = result["parameters"]
+    data = np.array(
+        [[np.nan if r[c] is None else r[c] for c in SENSITIVITY_COLUMNS] for r in rows],
+        dtype=float,
+    ).reshape(len(rows), len(SENSITIVITY_COLUMNS))
+    attrs = {k: v for k, v in result.items() if k != "parameters"}
+    attrs["not_differentiable"] = {
+        r["key"]: r["not_differentiable"] for r in rows if r.get("not_differentiable")
+    }
+    return xr.DataArray(
+        data,
+        dims=("parameter", "coefficient"),
+        coords={
+            "parameter": [r["key"] for r in rows],
+            "coefficient": [c[1:] for c in SENSITIVITY_COLUMNS],
+            "unit": ("parameter", [r["unit"] for r in rows]),
+            "value": ("parameter", [r["value"] for r in rows]),
+        },
+        name="geometric_sensitivity",
+        attrs=attrs,
+    )

@@ -707,9 +707,10 @@ impl AeroModel {
             }
             None => None,
         };
-        // Directions that move the freestream run the physics in all of them; the others in
-        // d/d(sin δ) alone, lifted by the chain rule.
-        let pass = if seeds.moves_freestream() {
+        // Directions that move the freestream (or, with friction, the running lengths) run
+        // the physics in all of them; the others in d/d(sin δ) alone, lifted by the chain
+        // rule.
+        let pass = if seeds.moves_freestream() || (terms.is_some() && seeds.moves_geometry()) {
             self.pass::<kernel::FullTangent>(c, panel_velocity, terms.as_ref(), mode_values, seeds)?
         } else {
             self.pass::<kernel::Tangent>(c, panel_velocity, terms.as_ref(), mode_values, seeds)?
@@ -744,6 +745,22 @@ impl AeroModel {
             });
         }
         Ok(Some((k, modal, tangents)))
+    }
+
+    /// A panel tangent of this model's mesh in the kernel's order, for [`kernel::Seeds`].
+    pub(crate) fn batch_tangent(
+        &self,
+        t: &crate::geometry::PanelTangent,
+    ) -> Result<kernel::BatchTangent> {
+        let n = self.source.iter().max().map_or(0, |&m| m + 1);
+        for f in [&t.area, &t.c[0], &t.n[0], &t.running_length] {
+            crate::error::check(
+                "panel tangent length",
+                f.len() as f64,
+                crate::error::Limit::Within(n as f64, f64::INFINITY),
+            )?;
+        }
+        Ok(self.batch.reorder(t))
     }
 
     /// Normalises per-component sums (per unit dynamic pressure) into coefficients.

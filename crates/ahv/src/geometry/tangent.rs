@@ -20,7 +20,6 @@ use super::{FlowPath, Geometry, Profile, body, elevator, elevators};
 use crate::description::Description;
 use crate::error::{Error, Result};
 use crate::parameters::{Directions, Parameter};
-use crate::scalar::Scalar;
 
 /// Parameters differentiated in one dual pass.
 const CHUNK: usize = 8;
@@ -64,19 +63,13 @@ impl Geometry {
     /// a valid vehicle).
     ///
     /// # Errors
-    /// [`Error::InvalidVehicle`] as [`Geometry::new`]; [`Error::Unsupported`] for a key that is
+    /// [`Error::InvalidVehicle`] as [`Geometry::new`]; [`Error::UnknownParameter`] for a key that is
     /// no parameter.
     pub fn tangents(d: &Description, keys: &[&str]) -> Result<Vec<Result<GeometryTangent>>> {
         let plain = Geometry::new(d)?;
         let keys = keys
             .iter()
-            .map(|k| {
-                Parameter::by_key(k)
-                    .map(|p| p.key)
-                    .ok_or(Error::Unsupported {
-                        what: "a sensitivity to a key that is not a vehicle parameter",
-                    })
-            })
+            .map(|k| Parameter::lookup(k).map(|p| p.key))
             .collect::<Result<Vec<_>>>()?;
         let mut out = Vec::with_capacity(keys.len());
         for chunk in keys.chunks(CHUNK) {
@@ -168,18 +161,23 @@ fn chunk_tangents(
             t.vertices.push(parts.map(|p| p[j]));
         }
     }
-    for ((t, &running), _) in shell.triangles.iter().zip(&shell.running).zip(0..) {
-        let [a, b, c] = t.map(|i| shell.vertices[i as usize]);
-        let q = panel(a, b, c, running);
-        let parts = q.map(|x| eps(&x));
-        for (j, o) in out.iter_mut().enumerate() {
-            let p = &mut o.panels;
-            p.area.push(parts[0][j]);
-            for k in 0..3 {
-                p.c[k].push(parts[1 + k][j]);
-                p.n[k].push(parts[4 + k][j]);
+    let m = &plain.mesh;
+    for (j, o) in out.iter_mut().enumerate() {
+        let dv = &o.vertices;
+        let p = &mut o.panels;
+        for (t, running) in shell.triangles.iter().zip(&shell.running) {
+            let q = panel(t.map(|i| m.vertices[i as usize]), t.map(|i| dv[i as usize]));
+            p.area.push(q[0]);
+            for a in 0..3 {
+                p.c[a].push(q[1 + a]);
+                p.n[a].push(q[4 + a]);
             }
-            p.running_length.push(parts[7][j]);
+            // The plain mesh floors the running length at 1 µm: constant there.
+            p.running_length.push(if running.re <= 1e-6 {
+                0.0
+            } else {
+                eps(running)[j]
+            });
         }
     }
     for (j, o) in out.iter_mut().enumerate() {
@@ -214,33 +212,29 @@ fn chunk_tangents(
         .collect())
 }
 
-/// A triangle's area, centroid, unit normal and running length, as
-/// [`super::Mesh::from_triangles`] computes them in `f64`.
-fn panel<T: Scalar>(a: [T; 3], b: [T; 3], c: [T; 3], running: T) -> [T; 8] {
-    let sub = |u: [T; 3], v: [T; 3]| [u[0] - v[0], u[1] - v[1], u[2] - v[2]];
-    let (u, v) = (sub(b, a), sub(c, a));
-    let n = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    let twice = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-    let centroid = |k: usize| (a[k] + b[k] + c[k]) / 3.0;
-    // The plain mesh floors the running length at 1 µm: constant there.
-    let running = if running.re() > 1e-6 {
-        running
-    } else {
-        T::cst(1e-6)
-    };
+/// The change of a triangle's area, centroid and unit normal, as [`super::Mesh`] computes
+/// them from vertices `v`, when the vertices change by `dv`: with `n = (b − a) × (c − a)`,
+/// `dn = (db − da) × (c − a) + (b − a) × (dc − da)`, `dA = n̂·dn/2`,
+/// `dn̂ = (dn − n̂ (n̂·dn))/|n|`, `d(centroid) = (da + db + dc)/3`.
+fn panel(v: [[f64; 3]; 3], dv: [[f64; 3]; 3]) -> [f64; 7] {
+    use super::mesh::{cross, dot, sub};
+    let (u, w) = (sub(v[1], v[0]), sub(v[2], v[0]));
+    let (du, dw) = (sub(dv[1], dv[0]), sub(dv[2], dv[0]));
+    let n = cross(u, w);
+    let (a, b) = (cross(du, w), cross(u, dw));
+    let dn = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+    let len = dot(n, n).sqrt();
+    let unit = n.map(|x| x / len);
+    let along = dot(unit, dn);
+    let centroid = |k: usize| (dv[0][k] + dv[1][k] + dv[2][k]) / 3.0;
     [
-        twice * 0.5,
+        0.5 * along,
         centroid(0),
         centroid(1),
         centroid(2),
-        n[0] / twice,
-        n[1] / twice,
-        n[2] / twice,
-        running,
+        (dn[0] - unit[0] * along) / len,
+        (dn[1] - unit[1] * along) / len,
+        (dn[2] - unit[2] * along) / len,
     ]
 }
 
@@ -393,6 +387,9 @@ mod tests {
     fn a_key_that_is_no_parameter_is_refused() {
         let d = Description::default_vehicle();
         let e = Geometry::tangents(&d, &["body.Q"]).unwrap_err();
-        assert!(matches!(e, Error::Unsupported { .. }), "{e}");
+        assert!(
+            matches!(e, Error::UnknownParameter { .. }) && e.to_string().contains("body.L, body.W"),
+            "{e}"
+        );
     }
 }

@@ -129,13 +129,7 @@ impl GeometricSensitivityRequest {
         } else {
             self.keys
                 .iter()
-                .map(|k| {
-                    Parameter::by_key(k)
-                        .map(|p| p.key)
-                        .ok_or(Error::Unsupported {
-                            what: "a sensitivity to a key that is not a vehicle parameter",
-                        })
-                })
+                .map(|k| Parameter::lookup(k).map(|p| p.key))
                 .collect::<Result<_>>()?
         };
         let g = Geometry::new(d)?;
@@ -153,6 +147,15 @@ impl GeometricSensitivityRequest {
         let tangents = Geometry::tangents(d, &keys)?;
         let cg = cg_tangents(d, &keys);
         let reference = model.reference();
+        let batch = tangents
+            .iter()
+            .map(|t| {
+                t.as_ref()
+                    .ok()
+                    .map(|t| model.batch_tangent(&t.panels))
+                    .transpose()
+            })
+            .collect::<Result<Vec<_>>>()?;
         // Four directions a pass; a parameter whose mesh derivative does not exist rides
         // along with zero seeds and is reported as such.
         let mut rows = Vec::with_capacity(keys.len());
@@ -161,8 +164,8 @@ impl GeometricSensitivityRequest {
         for chunk in indices.chunks(kernel::N) {
             let mut seeds = kernel::Seeds::default();
             for (j, &i) in chunk.iter().enumerate() {
-                if let Ok(t) = &tangents[i] {
-                    seeds.geometry[j] = Some(&t.panels);
+                if let (Ok(t), Some(b)) = (&tangents[i], &batch[i]) {
+                    seeds.geometry[j] = Some(b);
                     seeds.hinge[j] = t.hinge;
                 }
                 seeds.moment[j] = [cg[i].0, 0.0, cg[i].1];

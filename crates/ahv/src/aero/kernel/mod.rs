@@ -70,7 +70,37 @@ pub(crate) struct PanelIn {
     pub running_length: f64,
 }
 
+/// A panel tangent ([`crate::geometry::PanelTangent`]) in batch order: area, centroid
+/// x, y, z, normal x, y, z and running length, zero on the padding.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct BatchTangent {
+    fields: [Vec<f64>; 8],
+}
+
 impl Batch {
+    /// `t` (mesh order) reordered into this batch's slots.
+    pub(crate) fn reorder(&self, t: &crate::geometry::PanelTangent) -> BatchTangent {
+        let of: [&Vec<f64>; 8] = [
+            &t.area,
+            &t.c[0],
+            &t.c[1],
+            &t.c[2],
+            &t.n[0],
+            &t.n[1],
+            &t.n[2],
+            &t.running_length,
+        ];
+        BatchTangent {
+            fields: of.map(|f| {
+                self.source
+                    .iter()
+                    .zip(&self.area)
+                    .map(|(&i, &a)| if a > 0.0 { f[i] } else { 0.0 })
+                    .collect()
+            }),
+        }
+    }
+
     pub(crate) fn new(panels: &[PanelIn]) -> Batch {
         let mut b = Batch::default();
         for component in Component::ALL {
@@ -413,20 +443,25 @@ pub(crate) struct Seeds<'a> {
     /// `(x, z)` and the moment reference point, changing along each direction: the vehicle's
     /// parameters ([`crate::geometry::Geometry::tangents`]). A pass with any of them runs its
     /// physics in all directions (the running length enters the friction beside sin δ).
-    pub geometry: [Option<&'a crate::geometry::PanelTangent>; N],
+    pub geometry: [Option<&'a BatchTangent>; N],
     pub hinge: [(f64, f64); N],
     pub moment: [[f64; 3]; N],
 }
 
 impl Seeds<'_> {
-    /// Whether a direction moves the freestream or the panels' running lengths: the physics
-    /// must then run in all directions.
+    /// Whether a direction moves the freestream: the physics must then run in all
+    /// directions — as it must too for geometric directions with skin friction, where the
+    /// running length enters beside sin δ.
     pub(crate) fn moves_freestream(&self) -> bool {
         [self.mach, self.pressure, self.temperature, self.speed]
             .iter()
             .flatten()
             .any(|&v| v != 0.0)
-            || self.geometry.iter().any(Option::is_some)
+    }
+
+    /// Whether a direction moves the panels' geometry.
+    pub(crate) fn moves_geometry(&self) -> bool {
+        self.geometry.iter().any(Option::is_some)
     }
 }
 
@@ -496,36 +531,19 @@ pub(crate) fn integrate<L: Lane>(
         for i in grp.range.clone().step_by(LANES) {
             let load = |v: &Vec<f64>| f64x4::new([v[i], v[i + 1], v[i + 2], v[i + 3]]);
             let area = load(&b.area);
-            // Per direction, a panel quantity's change (mesh order, gathered; none on the
-            // padding, whose area is zero).
-            let live = area.simd_gt(splat(0.0));
-            let moved = |j: usize, of: &dyn Fn(&crate::geometry::PanelTangent) -> &Vec<f64>| {
-                seeds.geometry[j].map_or(splat(0.0), |t| {
-                    let f = of(t);
-                    live.select(
-                        f64x4::new([0, 1, 2, 3].map(|l| f[b.source[i + l]])),
-                        splat(0.0),
-                    )
-                })
-            };
-            let lane = |v: &Vec<f64>, of: &dyn Fn(&crate::geometry::PanelTangent) -> &Vec<f64>| {
+            // Per direction, a panel quantity's change (batch order: zero on the padding).
+            let moved =
+                |j: usize, f: usize| seeds.geometry[j].map_or(splat(0.0), |t| load(&t.fields[f]));
+            let lane = |v: &Vec<f64>, f: usize| {
                 if geometric {
-                    L::seeded(load(v), |j| moved(j, of))
+                    L::seeded(load(v), |j| moved(j, f))
                 } else {
                     L::cst(load(v))
                 }
             };
-            let (mut rx, ry, mut rz) = (
-                lane(&b.c[0], &|t| &t.c[0]),
-                lane(&b.c[1], &|t| &t.c[1]),
-                lane(&b.c[2], &|t| &t.c[2]),
-            );
-            let (mut nx, ny, mut nz) = (
-                lane(&b.n[0], &|t| &t.n[0]),
-                lane(&b.n[1], &|t| &t.n[1]),
-                lane(&b.n[2], &|t| &t.n[2]),
-            );
-            let area_lane = lane(&b.area, &|t| &t.area);
+            let (mut rx, ry, mut rz) = (lane(&b.c[0], 1), lane(&b.c[1], 2), lane(&b.c[2], 3));
+            let (mut nx, ny, mut nz) = (lane(&b.n[0], 4), lane(&b.n[1], 5), lane(&b.n[2], 6));
+            let area_lane = lane(&b.area, 0);
             if grp.elevator {
                 // Rotation about the hinge line by δe (trailing edge down positive).
                 let (x, z) = (rx - hinge.0, rz - hinge.1);
@@ -572,7 +590,11 @@ pub(crate) fn integrate<L: Lane>(
             let cp_i = join_near_zero(grp, si, cp_i, &t);
             let cp = L::lift(cp_i, s);
             if grp.windward == PressureMethod::TangentWedge {
-                let live = area.simd_gt(splat(0.0));
+                let live = if geometric {
+                    area.simd_gt(splat(0.0))
+                } else {
+                    splat(0.0)
+                };
                 let over = sv.simd_gt(splat(t.detached_sin)) & sv.simd_gt(splat(0.0));
                 sums.detached += (live & over).to_bitmask().count_ones() as usize;
             }
@@ -587,7 +609,7 @@ pub(crate) fn integrate<L: Lane>(
                 let edge = v.edge(d, cp_i);
                 let x = <L::Inner as Lane>::seeded(load(&b.running_length), |j| {
                     if L::FREESTREAM {
-                        moved(j, &|t| &t.running_length)
+                        moved(j, 7)
                     } else {
                         splat(0.0)
                     }
