@@ -109,7 +109,7 @@ fn table(s: &GeometricSensitivity) -> String {
         let _ = write!(out, "{:<30} {:>5} {:>11.5}", r.key, r.unit, r.value);
         match &r.not_differentiable {
             Some(why) => {
-                let _ = writeln!(out, "  not differentiable: {why}");
+                let _ = writeln!(out, "  {why}");
             }
             None => {
                 for v in [r.cl, r.cd, r.cm, r.lift_to_drag] {
