@@ -133,6 +133,23 @@ impl<const D: usize> Seed<DualSVec64<D>> for Directions<'_, D> {
     }
 }
 
+/// One parameter seeded (or none): the derivative along `key`.
+#[derive(Debug, Clone, Copy)]
+pub struct Along {
+    /// The parameter, or `None` for constants throughout.
+    pub key: Option<&'static str>,
+}
+
+impl Seed<num_dual::Dual64> for Along {
+    fn value(&self, key: &'static str, v: f64) -> num_dual::Dual64 {
+        if self.key == Some(key) {
+            num_dual::Dual64::new(v, 1.0)
+        } else {
+            num_dual::Dual64::from(v)
+        }
+    }
+}
+
 /// The derivative parts of a dual number of [`Directions`], zeros where it carries none.
 pub fn parts<const D: usize>(x: &DualSVec64<D>) -> [f64; D] {
     x.eps

@@ -117,17 +117,19 @@ pub struct EngineResult<T> {
     pub specific_impulse: T,
 }
 
-/// The scramjet of one vehicle: flow path, fuel, limits, external-nozzle panels.
+/// The scramjet of one vehicle: flow path, fuel, limits, external-nozzle panels. The
+/// geometry is in `G`: plain lengths, or dual numbers carrying their derivatives with
+/// respect to the vehicle's parameters ([`Engine::seeded`]).
 #[derive(Debug, Clone)]
-pub struct Engine {
+pub struct Engine<G = f64> {
     gas: Gas,
-    ramp: f64,
-    lip: (f64, f64),
-    width: f64,
+    ramp: G,
+    lip: (G, G),
+    width: G,
     /// Combustor area A3 = A4 (m²).
-    combustor_area: f64,
+    combustor_area: G,
     /// Exit face area A9 (m²).
-    exit_area: f64,
+    exit_area: G,
     /// Internal contraction A_lip/A3.
     contraction: f64,
     /// Adiabatic compression efficiency η_c of 1 → 3.
@@ -138,15 +140,43 @@ pub struct Engine {
     max_fer: f64,
     q_range: (f64, f64),
     min_mass_flow: f64,
-    thrust_z: f64,
-    exit_x: f64,
-    end_x: f64,
+    thrust_z: G,
+    exit_x: G,
+    end_x: G,
     /// External-nozzle panels: (area, x, z, n_x, n_z).
-    nozzle_panels: Vec<[f64; 5]>,
+    nozzle_panels: Vec<[G; 5]>,
     /// Mesh panel index of each external-nozzle panel.
     nozzle_source: Vec<usize>,
-    reference: (f64, f64),
-    cg: (f64, f64),
+    reference: (G, G),
+    cg: (G, G),
+}
+
+/// A number of the engine's geometry (`G`) as a number of its evaluation (`T`): a plain
+/// length becomes a constant, a dual number stays itself.
+pub trait Promote<T>: Copy {
+    /// `self` as a `T`.
+    fn to(self) -> T;
+}
+
+impl<T: Scalar> Promote<T> for f64 {
+    #[inline]
+    fn to(self) -> T {
+        T::cst(self)
+    }
+}
+
+impl Promote<num_dual::Dual64> for num_dual::Dual64 {
+    #[inline]
+    fn to(self) -> Self {
+        self
+    }
+}
+
+impl<const D: usize> Promote<num_dual::DualSVec64<D>> for num_dual::DualSVec64<D> {
+    #[inline]
+    fn to(self) -> Self {
+        self
+    }
 }
 
 /// Heat capacity of air at constant pressure (J/(kg K)), γR/(γ−1).
@@ -157,7 +187,6 @@ fn cp_air() -> f64 {
 impl Engine {
     /// The engine of the vehicle described by `d` with geometry `g`.
     pub fn new(g: &Geometry, d: &Description) -> Engine {
-        let f = g.flow_path;
         let p = &g.mesh.panels;
         let nozzle_source: Vec<usize> = (0..p.len())
             .filter(|&i| p.component[i] == Component::Nozzle)
@@ -166,7 +195,29 @@ impl Engine {
             .iter()
             .map(|&i| [p.area[i], p.cx[i], p.cz[i], p.nx[i], p.nz[i]])
             .collect();
+        Engine::seeded(
+            &g.flow_path,
+            nozzle_panels,
+            nozzle_source,
+            d,
+            &crate::parameters::Values,
+        )
+    }
+}
+
+impl<G: Scalar> Engine<G> {
+    /// The engine of flow path `f` and external-nozzle panels `nozzle_panels` (area, x, z,
+    /// n_x, n_z of the mesh panels `nozzle_source`), both in `G`, with the rest of `d` read
+    /// through `seed` (the reference quantities and the c.g. carry their derivatives).
+    pub fn seeded(
+        f: &crate::geometry::FlowPath<G>,
+        nozzle_panels: Vec<[G; 5]>,
+        nozzle_source: Vec<usize>,
+        d: &Description,
+        seed: &impl crate::parameters::Seed<G>,
+    ) -> Engine<G> {
         let e = &d.engine;
+        let m = crate::mass::Distribution::seeded(d, seed).properties();
         Engine {
             gas: Gas::AIR,
             ramp: f.ramp_angle,
@@ -183,16 +234,16 @@ impl Engine {
             q_range: (e.min_dynamic_pressure, e.max_dynamic_pressure),
             min_mass_flow: e.min_mass_flow,
             // The thrust line: halfway up the exit face.
-            thrust_z: f.cowl_lip_z + 0.5 * f.exit_height,
+            thrust_z: f.cowl_lip_z + f.exit_height * 0.5,
             exit_x: f.exit_x,
             end_x: f.afterbody_end_x,
             nozzle_panels,
             nozzle_source,
-            reference: (d.reference.area, d.reference.chord),
-            cg: {
-                let m = crate::mass::MassProperties::of(d);
-                (m.x_cg, m.z_cg)
-            },
+            reference: (
+                seed.value("reference.area", d.reference.area),
+                seed.value("reference.chord", d.reference.chord),
+            ),
+            cg: (m.x_cg, m.z_cg),
         }
     }
 
@@ -204,7 +255,7 @@ impl Engine {
     /// The same engine with its operating limits (dynamic pressure, minimum mass flow)
     /// lifted: the physics stays valid outside the envelope, and a coefficient database
     /// records there what the engine would give, flagged by the caller.
-    pub fn without_operating_limits(&self) -> Engine {
+    pub fn without_operating_limits(&self) -> Engine<G> {
         Engine {
             q_range: (0.0, f64::INFINITY),
             min_mass_flow: 0.0,
@@ -243,7 +294,10 @@ impl Engine {
         alpha: T,
         fer: T,
         delta_turn: T,
-    ) -> Result<EngineResult<T>> {
+    ) -> Result<EngineResult<T>>
+    where
+        G: Promote<T>,
+    {
         self.evaluate_with_modes(mach, p0, t0, alpha, fer, delta_turn, &[])
             .map(|(r, _)| r)
     }
@@ -270,7 +324,10 @@ impl Engine {
         fer: T,
         delta_turn: T,
         modes: &[Vec<f64>],
-    ) -> Result<(EngineResult<T>, Vec<T>)> {
+    ) -> Result<(EngineResult<T>, Vec<T>)>
+    where
+        G: Promote<T>,
+    {
         check("Mach number", mach.re(), Limit::Above(1.0))?;
         check("freestream pressure (Pa)", p0.re(), Limit::Above(0.0))?;
         check("freestream temperature (K)", t0.re(), Limit::Above(0.0))?;
@@ -298,11 +355,12 @@ impl Engine {
         // 0 → 1: forebody shock (eq. 36), or a Prandtl–Meyer expansion at the nose when
         // the ramp turns away from the flow (α + Δδ + τ1 < 0; Anderson,
         // *Modern Compressible Flow*, 3rd ed., §4.14, in `Gas::expansion`).
-        let delta = alpha + delta_turn + self.ramp;
+        let delta = alpha + delta_turn + self.ramp.to();
         // The cowl lip in freestream-aligned axes (ξ along the flow, ζ up).
         let (sa, ca) = alpha.sin_cos();
-        let xi = sa * self.lip.1 + ca * self.lip.0;
-        let zeta = ca * self.lip.1 - sa * self.lip.0;
+        let (lip_x, lip_z): (T, T) = (self.lip.0.to(), self.lip.1.to());
+        let xi = sa * lip_z + ca * lip_x;
+        let zeta = ca * lip_z - sa * lip_x;
         let (sd, cd) = delta.sin_cos();
         let (status, h0, m1, p1, t1) = if delta.re() > 0.0 {
             let shock = g.oblique_shock(mach, delta, ShockBranch::Weak)?;
@@ -340,7 +398,7 @@ impl Engine {
             // The fan's waves run inside the lip, as an ingested shock would.
             (EngineStatus::ShockIngestion, h0, m1, p1, t1)
         };
-        let mdot = rho0 * v0 * h0 * self.width;
+        let mdot = rho0 * v0 * h0 * self.width.to();
         check(
             "captured mass flow (kg/s)",
             mdot.re(),
@@ -362,12 +420,12 @@ impl Engine {
         // area–Mach relation carry the air's ṁ; f ≤ 2.9 %): stations 4 and 9 have the
         // geometric areas.
         let st4 = StationState {
-            area: T::cst(self.combustor_area),
+            area: self.combustor_area.to(),
             ..state(4, m4, p4, t4, mdot4)
         };
         // 4 → 9: internal nozzle to the exit face.
-        let nozzle = self.exit_area / self.combustor_area;
-        let m9 = if m4.re() < 1.0 + 1e-12 && (nozzle - 1.0).abs() < 1e-15 {
+        let nozzle: T = (self.exit_area / self.combustor_area).to();
+        let m9 = if m4.re() < 1.0 + 1e-12 && (nozzle.re() - 1.0).abs() < 1e-15 {
             m4
         } else {
             let ratio = if m4.re() > 1.0 + 1e-12 {
@@ -381,7 +439,7 @@ impl Engine {
         let p9 = pt4 / g.total_pressure_ratio(m9);
         let t9 = tt4 / g.total_temperature_ratio(m9);
         let st9 = StationState {
-            area: T::cst(self.exit_area),
+            area: self.exit_area.to(),
             ..state(9, m9, p9, t9, mdot4)
         };
         // 9 → 10: external nozzle, the exhaust's pressure falling to p∞ at the base.
@@ -390,15 +448,23 @@ impl Engine {
         let span = self.end_x - self.exit_x;
         let ratio9 = p9 / p0;
         for (k, &[area, x, z, nx, nz]) in self.nozzle_panels.iter().enumerate() {
-            let s = ((x - self.exit_x) / span).clamp(0.0, 1.0);
+            let s = (x - self.exit_x) / span;
+            let s: T = if s.re() < 0.0 {
+                T::cst(0.0)
+            } else if s.re() > 1.0 {
+                T::cst(1.0)
+            } else {
+                s.to()
+            };
+            let (area, nx, nz): (T, T, T) = (area.to(), nx.to(), nz.to());
             let dp = match self.afterbody {
                 AfterbodyPressure::Decay => p9 / ((ratio9 - 1.0) * s + 1.0) - p0,
-                AfterbodyPressure::Linear => (p9 - p0) * (1.0 - s),
+                AfterbodyPressure::Linear => (p9 - p0) * (-s + 1.0),
             };
             let (px, pz) = (-dp * area * nx, -dp * area * nz);
             fx += px;
             fz += pz;
-            my += px * (z - self.cg.1) - pz * (x - self.cg.0);
+            my += px * (z - self.cg.1).to() - pz * (x - self.cg.0).to();
             for (n, row) in modal.iter_mut().zip(modes) {
                 *n += pz * row[k];
             }
@@ -414,8 +480,8 @@ impl Engine {
         let stream = mdot4 * st9.velocity - mdot * v0 + (p9 - p0) * st9.area;
         let thrust = stream - fx; // forward positive: an aft (+x) nozzle force reduces it
         let fx_total = -stream + fx;
-        let my_total = my + (-stream) * (self.thrust_z - self.cg.1);
-        let (s_ref, c_ref) = self.reference;
+        let my_total = my + (-stream) * (self.thrust_z - self.cg.1).to();
+        let (s_ref, c_ref): (T, T) = (self.reference.0.to(), self.reference.1.to());
         let qs = q * s_ref;
         let isp = if fuel.re() > 0.0 {
             thrust / (fuel * crate::atmosphere::G0)
@@ -429,7 +495,7 @@ impl Engine {
             temperature: t0,
             density: rho0,
             velocity: v0,
-            area: h0 * self.width,
+            area: h0 * self.width.to(),
             mass_flow: mdot,
         };
         let modal: Vec<T> = modal.into_iter().map(|n| n / qs).collect();
@@ -458,10 +524,13 @@ impl Engine {
     /// # Errors
     /// [`Error::InletUnstart`] when the flux needed exceeds the largest one the compression
     /// passes.
-    fn compress<T: Scalar>(&self, m1: T, p1: T, t1: T, tt0: T, mdot: T) -> Result<(T, T, T)> {
+    fn compress<T: Scalar>(&self, m1: T, p1: T, t1: T, tt0: T, mdot: T) -> Result<(T, T, T)>
+    where
+        G: Promote<T>,
+    {
         let gamma = self.gas.gamma();
         let eta_c = self.compression_efficiency;
-        let need = mdot / self.combustor_area;
+        let need = mdot / self.combustor_area.to();
         let (p1r, t1r, ttr, needr) = (p1.re(), t1.re(), tt0.re(), need.re());
         let flux = |t: f64| compression(t, p1r, t1r, ttr, eta_c).1;
         // The flux rises from 0 (T₃ → 0) to a maximum and falls to 0 at T₃ = T_t: golden

@@ -195,6 +195,16 @@ impl BeamMode {
         })
     }
 
+    /// φ̂″(x).
+    pub fn curvature(&self, x: f64) -> f64 {
+        self.terms.iter().fold(0.0, |v, (c, b)| {
+            v + c * match b {
+                Basis::Plunge | Basis::Pitch(_) => 0.0,
+                Basis::Flex(m) => m.shape(x)[2],
+            }
+        })
+    }
+
     /// φ̂(x).
     pub fn value(&self, x: f64) -> f64 {
         self.shape(x).0

@@ -22,6 +22,8 @@ use crate::mass::Distribution;
 use crate::parameters::{Directions, PARAMETERS, Parameter, parts};
 use crate::thermal::{Freestream, ThermalModel};
 
+pub mod trim;
+
 /// The coefficients' derivatives at one condition.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometricSensitivityRequest {
@@ -124,14 +126,7 @@ impl GeometricSensitivityRequest {
             self.wall_temperature,
             Limit::Within(1.0, 1e4),
         )?;
-        let keys: Vec<&'static str> = if self.keys.is_empty() {
-            PARAMETERS.iter().map(|p| p.key).collect()
-        } else {
-            self.keys
-                .iter()
-                .map(|k| Parameter::lookup(k).map(|p| p.key))
-                .collect::<Result<_>>()?
-        };
+        let keys = resolve(&self.keys)?;
         let g = Geometry::new(d)?;
         let model = AeroModel::new(&g, d);
         let air = us76(self.altitude)?;
@@ -144,73 +139,32 @@ impl GeometricSensitivityRequest {
         };
         let thermal = ThermalModel::from_description(d)?.with_fixed_wall(self.wall_temperature);
         let viscous = self.viscous.then_some((&fs, &thermal));
-        let tangents = Geometry::tangents(d, &keys)?;
-        let cg = cg_tangents(d, &keys);
-        let reference = model.reference();
-        let batch = tangents
+        let seeded = Seeded::new(d, &model, &keys)?;
+        let (k, dk) = seeded.coefficients(&model, &c, viscous)?;
+        let rows = keys
             .iter()
-            .map(|t| {
-                t.as_ref()
-                    .ok()
-                    .map(|t| model.batch_tangent(&t.panels))
-                    .transpose()
-            })
-            .collect::<Result<Vec<_>>>()?;
-        // Four directions a pass; a parameter whose mesh derivative does not exist rides
-        // along with zero seeds and is reported as such.
-        let mut rows = Vec::with_capacity(keys.len());
-        let mut base = None;
-        let indices: Vec<usize> = (0..keys.len()).collect();
-        for chunk in indices.chunks(kernel::N) {
-            let mut seeds = kernel::Seeds::default();
-            for (j, &i) in chunk.iter().enumerate() {
-                if let (Ok(t), Some(b)) = (&tangents[i], &batch[i]) {
-                    seeds.geometry[j] = Some(b);
-                    seeds.hinge[j] = t.hinge;
-                }
-                seeds.moment[j] = [cg[i].0, 0.0, cg[i].1];
-            }
-            let (k, _, dk) = model
-                .evaluate_tangent(&c, viscous, None, &[], &seeds)?
-                .ok_or(Error::Unsupported {
-                    what: "a geometric sensitivity with a radiative wall",
-                })?;
-            for (j, &i) in chunk.iter().enumerate() {
-                let p = Parameter::by_key(keys[i]).expect("checked above");
-                let t = &dk[j];
-                let (mut dcl, mut dcd, mut dcm, mut dca, mut dcn) = (t.cl, t.cd, t.cm, t.ca, t.cn);
-                match p.key {
-                    "reference.area" => {
-                        let s = reference.area;
-                        (dcl, dcd, dcm, dca, dcn) =
-                            (-k.cl / s, -k.cd / s, -k.cm / s, -k.ca / s, -k.cn / s);
-                    }
-                    "reference.chord" => dcm = -k.cm / reference.length,
-                    _ => {}
-                }
-                let ld = (dcl * k.cd - k.cl * dcd) / (k.cd * k.cd);
-                let (ok, why) = match &tangents[i] {
-                    Ok(_) => (true, None),
-                    Err(e) => (false, Some(e.to_string())),
-                };
-                let some = |x: f64| ok.then_some(x);
-                rows.push(CoefficientSensitivity {
+            .zip(&dk)
+            .zip(&seeded.tangents)
+            .map(|((key, t), tangent)| {
+                let p = Parameter::lookup(key).expect("resolved above");
+                let ld = (t.cl * k.cd - k.cl * t.cd) / (k.cd * k.cd);
+                let why = tangent.as_ref().err().map(ToString::to_string);
+                let some = |x: f64| why.is_none().then_some(x);
+                CoefficientSensitivity {
                     key: p.key,
                     unit: p.unit,
                     field: p.field,
                     value: p.get(d),
-                    cl: some(dcl),
-                    cd: some(dcd),
-                    cm: some(dcm),
-                    ca: some(dca),
-                    cn: some(dcn),
+                    cl: some(t.cl),
+                    cd: some(t.cd),
+                    cm: some(t.cm),
+                    ca: some(t.ca),
+                    cn: some(t.cn),
                     lift_to_drag: some(ld),
                     not_differentiable: why,
-                });
-            }
-            base = Some(k);
-        }
-        let k = base.expect("at least one parameter");
+                }
+            })
+            .collect();
         Ok(GeometricSensitivity {
             mach: self.mach,
             altitude_m: self.altitude,
@@ -226,6 +180,123 @@ impl GeometricSensitivityRequest {
             parameters: rows,
         })
     }
+}
+
+/// The keys asked for, or all of [`PARAMETERS`] for none.
+fn resolve(keys: &[String]) -> Result<Vec<&'static str>> {
+    if keys.is_empty() {
+        return Ok(PARAMETERS.iter().map(|p| p.key).collect());
+    }
+    keys.iter()
+        .map(|k| Parameter::lookup(k).map(|p| p.key))
+        .collect()
+}
+
+/// The vehicle's derivatives with respect to its parameters, ready to seed the kernel.
+pub(crate) struct Seeded {
+    pub(crate) keys: Vec<&'static str>,
+    /// Per key: the geometry's derivatives, or why they do not exist.
+    pub(crate) tangents: Vec<Result<crate::geometry::GeometryTangent>>,
+    batch: Vec<Option<kernel::BatchTangent>>,
+    /// Per key: d(x_cg, z_cg).
+    cg: Vec<(f64, f64)>,
+}
+
+impl Seeded {
+    pub(crate) fn new(d: &Description, model: &AeroModel, keys: &[&'static str]) -> Result<Seeded> {
+        let tangents = Geometry::tangents(d, keys)?;
+        let batch = tangents
+            .iter()
+            .map(|t| {
+                t.as_ref()
+                    .ok()
+                    .map(|t| model.batch_tangent(&t.panels))
+                    .transpose()
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Seeded {
+            keys: keys.to_vec(),
+            tangents,
+            batch,
+            cg: cg_tangents(d, keys),
+        })
+    }
+
+    /// Seeds direction `j` of a kernel pass with parameter `i` (its geometry, hinge, c.g.).
+    pub(crate) fn seed<'s>(&'s self, seeds: &mut kernel::Seeds<'s>, j: usize, i: usize) {
+        if let (Ok(t), Some(b)) = (&self.tangents[i], &self.batch[i]) {
+            seeds.geometry[j] = Some(b);
+            seeds.hinge[j] = t.hinge;
+        }
+        seeds.moment[j] = [self.cg[i].0, 0.0, self.cg[i].1];
+    }
+
+    /// The coefficients at `c` and their derivatives with respect to every key, four a
+    /// kernel pass (a parameter whose mesh derivative does not exist rides along with zero
+    /// seeds); the reference area and chord enter as `∂C/∂S = −C/S`, `∂C_m/∂c̄ = −C_m/c̄`.
+    pub(crate) fn coefficients(
+        &self,
+        model: &AeroModel,
+        c: &FlowCondition<f64>,
+        viscous: Option<(&Freestream<f64>, &ThermalModel)>,
+    ) -> Result<(crate::aero::Coefficients<f64>, Vec<CoefficientTangent>)> {
+        let reference = model.reference();
+        let mut out = Vec::with_capacity(self.keys.len());
+        let mut base = None;
+        let indices: Vec<usize> = (0..self.keys.len()).collect();
+        for chunk in indices.chunks(kernel::N) {
+            let mut seeds = kernel::Seeds::default();
+            for (j, &i) in chunk.iter().enumerate() {
+                self.seed(&mut seeds, j, i);
+            }
+            let (k, _, dk) = model
+                .evaluate_tangent(c, viscous, None, &[], &seeds)?
+                .ok_or(Error::Unsupported {
+                    what: "a geometric sensitivity with a radiative wall",
+                })?;
+            for (&i, t) in chunk.iter().zip(dk) {
+                let mut t = CoefficientTangent {
+                    cl: t.cl,
+                    cd: t.cd,
+                    cm: t.cm,
+                    ca: t.ca,
+                    cn: t.cn,
+                };
+                match self.keys[i] {
+                    "reference.area" => {
+                        let s = reference.area;
+                        t = CoefficientTangent {
+                            cl: -k.cl / s,
+                            cd: -k.cd / s,
+                            cm: -k.cm / s,
+                            ca: -k.ca / s,
+                            cn: -k.cn / s,
+                        };
+                    }
+                    "reference.chord" => t.cm = -k.cm / reference.length,
+                    _ => {}
+                }
+                out.push(t);
+            }
+            base = Some(k);
+        }
+        let k = match (base, viscous) {
+            (Some(k), _) => k,
+            (None, Some((fs, thermal))) => model.evaluate_viscous(c, fs, thermal, None, &[])?.0,
+            (None, None) => model.evaluate(c, None)?,
+        };
+        Ok((k, out))
+    }
+}
+
+/// The derivatives of the rigid coefficients along one direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CoefficientTangent {
+    pub(crate) cl: f64,
+    pub(crate) cd: f64,
+    pub(crate) cm: f64,
+    pub(crate) ca: f64,
+    pub(crate) cn: f64,
 }
 
 /// d(x_cg, z_cg)/dp for each key, from the mass model in dual numbers.
