@@ -1503,3 +1503,43 @@ fn geometric_sensitivity_gives_every_parameter_and_refuses_unknown_keys() {
     // The geometric flags need --geometry.
     refused(ahv().args(["sensitivity", "--alpha", "3"]));
 }
+
+#[test]
+fn trim_sensitivity_gives_the_trim_and_its_derivatives() {
+    let out = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "trim",
+        "--viscous",
+        "off",
+        "--parameters",
+        "wing.C_W,mass.taper",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert!(v["alpha_deg"].as_f64().unwrap() > 0.0 && v["eta"].as_array().unwrap().len() == 1);
+    let rows = v["parameters"].as_array().unwrap();
+    assert_eq!(rows[0]["key"], "wing.C_W");
+    assert!(rows[0]["dalpha_deg"].as_f64().unwrap().is_finite());
+    assert_eq!(rows[0]["deta"].as_array().unwrap().len(), 1);
+    assert!(rows[1]["dalpha_deg"].is_null() && rows[1]["unavailable"].is_string());
+    let csv = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "trim",
+        "--parameters",
+        "body.L",
+        "--csv",
+    ]);
+    assert!(
+        csv.starts_with("key,unit,value,dalpha_deg,delevator_deg,dfer,deta1,dLD"),
+        "{csv}"
+    );
+    // α is the trim's own here; a fitted model has no geometry to differentiate.
+    let err = refused(ahv().args(["sensitivity", "--geometry", "--of", "trim", "--alpha", "3"]));
+    assert!(err.contains("--alpha"), "{err}");
+    let err = refused(ahv().args(["sensitivity", "--geometry", "--model", "paper"]));
+    assert!(err.contains("--model"), "{err}");
+}

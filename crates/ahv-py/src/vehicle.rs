@@ -571,6 +571,37 @@ impl Vehicle {
             .call1((value,))
     }
 
+    /// The exact derivatives of the trim — α, δe (rad), δT, η_i and L/D — with respect to the
+    /// vehicle's parameters at a Mach number and altitude (`ahv sensitivity --geometry --of
+    /// trim --json`), as an `xarray.DataArray` over (parameter, quantity).
+    #[pyo3(signature = (mach=8.0, altitude=25000.0, modes=1, viscous=true, structure_temperature=310.15, parameters=None))]
+    #[allow(clippy::too_many_arguments)] // the Python keyword arguments
+    fn trim_sensitivity<'py>(
+        &self,
+        py: Python<'py>,
+        mach: f64,
+        altitude: f64,
+        modes: i64,
+        viscous: bool,
+        structure_temperature: f64,
+        parameters: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = ahv::study::sensitivity::trim::TrimSensitivityRequest {
+            mach,
+            altitude,
+            modes: count("modes", modes, 1, 20)?,
+            viscous,
+            structure_temperature,
+            keys: parameters.unwrap_or_default(),
+        };
+        let d = &self.description;
+        let text = json(&py.detach(|| r.run(d)).py()?)?;
+        let value = py.import("json")?.call_method1("loads", (text,))?;
+        py.import("ahv._py")?
+            .getattr("trim_sensitivity")?
+            .call1((value,))
+    }
+
     /// The beam's modes at a structural temperature (K) (`ahv structure --json`).
     #[pyo3(signature = (temperature=310.15, modes=4))]
     fn structure<'py>(

@@ -129,3 +129,22 @@ def test_geometric_sensitivity_is_a_labelled_array_equal_to_the_cli(vehicle):
     # Some parameters, in the order asked.
     few = vehicle.geometric_sensitivity(8.0, 0.05, parameters=["wing.C_W", "body.L"])
     assert list(few.parameter.values) == ["wing.C_W", "body.L"]
+
+
+def test_trim_sensitivity_is_a_labelled_array_and_moves_the_trim_as_predicted(vehicle):
+    s = vehicle.trim_sensitivity(mach=8.0, altitude=25_000.0, viscous=False,
+                                 parameters=["wing.C_W", "body.D_1F", "mass.taper"])
+    assert s.dims == ("parameter", "quantity")
+    assert list(s.quantity.values) == ["alpha", "elevator", "fer", "eta1", "LD"]
+    assert np.isnan(s.sel(parameter="mass.taper")).all()
+    assert "not built" in s.attrs["unavailable"]["mass.taper"]
+    # A first-order prediction of a 1 % change against trimming the changed vehicle: right
+    # to second order (within 2 % of the change).
+    import ahv
+    toml = vehicle.to_toml().replace("C_W = 0.03", "C_W = 0.0303")
+    assert toml != vehicle.to_toml()
+    moved = ahv.Vehicle.from_toml(toml).model(viscous=False).trim(mach=8.0, altitude=25_000.0)
+    base = vehicle.model(viscous=False).trim(mach=8.0, altitude=25_000.0)
+    predicted = base.alpha + float(s.sel(parameter="wing.C_W", quantity="alpha")) * 0.0003
+    assert moved.alpha != base.alpha
+    assert abs(moved.alpha - predicted) < 0.02 * abs(moved.alpha - base.alpha)

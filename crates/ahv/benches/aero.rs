@@ -172,6 +172,23 @@ fn sensitivity(c: &mut Criterion) {
             |b| b.iter(|| request.run(black_box(&d))),
         );
     }
+    for viscous in [false, true] {
+        let request = ahv::study::sensitivity::trim::TrimSensitivityRequest {
+            mach: 8.0,
+            altitude: 25_000.0,
+            modes: 1,
+            viscous,
+            structure_temperature: 310.15,
+            keys: vec![],
+        };
+        group.bench_function(
+            format!(
+                "trim and its sensitivities, all parameters, {}",
+                if viscous { "viscous" } else { "inviscid" }
+            ),
+            |b| b.iter(|| request.run(black_box(&d))),
+        );
+    }
     group.bench_function("geometry tangents alone, all parameters", |b| {
         let keys: Vec<&str> = ahv::parameters::PARAMETERS.iter().map(|p| p.key).collect();
         b.iter(|| Geometry::tangents(black_box(&d), &keys))

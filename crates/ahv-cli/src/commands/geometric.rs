@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use ahv::study::sensitivity::trim::{TrimSensitivity, TrimSensitivityRequest};
 use ahv::study::sensitivity::{GeometricSensitivity, GeometricSensitivityRequest};
 use ahv::study::trim::TrimRequest;
 use clap::ValueEnum;
@@ -15,11 +16,43 @@ use crate::commands::linearize::SensitivityArgs;
 pub enum Of {
     /// CL, CD, Cm, CA, CN and L/D at the condition
     Coefficients,
+    /// The trim's α, δe, δT, η and L/D (implicit-function theorem at the trim)
+    Trim,
 }
 
 /// Runs `ahv sensitivity --geometry`.
 pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
     let d = args.point.vehicle.load()?;
+    if args.point.model.model.is_some() || args.point.first_mode_hz.is_some() {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "--geometry differentiates the full physics of the vehicle file: --model and \
+             --first-mode-hz do not apply"
+        )));
+    }
+    if args.of == Of::Trim {
+        if args.alpha.is_some() || args.elevator.is_some() {
+            return Err(crate::bad_input(anyhow::anyhow!(
+                "--of trim differentiates the trim itself: --alpha and --elevator do not apply"
+            )));
+        }
+        let s = TrimSensitivityRequest {
+            mach: args.mach,
+            altitude: args.altitude,
+            modes: args.point.modes,
+            viscous: args.point.viscous == OnOff::On,
+            structure_temperature: args.point.structure_temperature,
+            keys: args.parameters.clone(),
+        }
+        .run(&d)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&s)?);
+        } else if args.csv {
+            print!("{}", trim_csv(&s));
+        } else {
+            print!("{}", trim_table(&s));
+        }
+        return Ok(());
+    }
     let (alpha, elevator) = match (args.alpha, args.elevator) {
         (Some(a), Some(e)) => (a.to_radians(), e.to_radians()),
         (a, e) => {
@@ -113,6 +146,76 @@ fn table(s: &GeometricSensitivity) -> String {
             }
             None => {
                 for v in [r.cl, r.cd, r.cm, r.lift_to_drag] {
+                    let _ = write!(out, " {:>13}", cell(v));
+                }
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+fn eta_cells(eta: Option<&Vec<f64>>, n: usize) -> Vec<String> {
+    (0..n).map(|i| cell(eta.map(|e| e[i]))).collect()
+}
+
+/// One row per parameter: key, unit, value, dα (deg), dδe (deg), dδT, dη_i, d(L/D).
+pub fn trim_csv(s: &TrimSensitivity) -> String {
+    let n = s.eta.len();
+    let etas: Vec<String> = (1..=n).map(|i| format!("deta{i}")).collect();
+    let mut out = format!(
+        "key,unit,value,dalpha_deg,delevator_deg,dfer,{},dLD,unavailable\n",
+        etas.join(",")
+    );
+    for r in &s.parameters {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},\"{}\"",
+            r.key,
+            r.unit,
+            r.value,
+            cell(r.alpha.map(f64::to_degrees)),
+            cell(r.elevator.map(f64::to_degrees)),
+            cell(r.fer),
+            eta_cells(r.eta.as_ref(), n).join(","),
+            cell(r.lift_to_drag),
+            r.unavailable.as_deref().unwrap_or("").replace('"', "'")
+        );
+    }
+    out
+}
+
+fn trim_table(s: &TrimSensitivity) -> String {
+    let mut out = format!(
+        "trim at Mach {} and {} m{}: α = {:.4}°, δe = {:.4}°, δT = {:.4}, η = {:?}, L/D = {:.4}\n\
+         derivatives per unit of each parameter as the vehicle file writes it (angles in degrees)\n",
+        s.mach,
+        s.altitude_m,
+        if s.viscous { ", viscous" } else { ", inviscid" },
+        s.alpha.to_degrees(),
+        s.elevator.to_degrees(),
+        s.fer,
+        s.eta,
+        s.lift_to_drag
+    );
+    let _ = writeln!(
+        out,
+        "{:<30} {:>5} {:>11} {:>13} {:>13} {:>13} {:>13}",
+        "parameter", "unit", "value", "dα", "dδe", "dδT", "d(L/D)"
+    );
+    for r in &s.parameters {
+        let _ = write!(out, "{:<30} {:>5} {:>11.5}", r.key, r.unit, r.value);
+        match &r.unavailable {
+            Some(why) => {
+                let _ = writeln!(out, "  {why}");
+            }
+            None => {
+                for v in [
+                    r.alpha.map(f64::to_degrees),
+                    r.elevator.map(f64::to_degrees),
+                    r.fer,
+                    r.lift_to_drag,
+                ] {
                     let _ = write!(out, " {:>13}", cell(v));
                 }
                 out.push('\n');

@@ -22,7 +22,7 @@ use crate::output::write_atomic;
 pub struct PointArgs {
     /// Number of bending modes
     #[arg(long, default_value = "1")]
-    modes: usize,
+    pub(crate) modes: usize,
     /// Structural temperature in K
     #[arg(long, value_name = "K", default_value = "310.15", value_parser = finite)]
     pub(crate) structure_temperature: f64,
@@ -31,7 +31,7 @@ pub struct PointArgs {
     pub(crate) viscous: OnOff,
     /// Scale the modal frequencies so that the first is this many Hz (Table 5: 2)
     #[arg(long, value_name = "HZ", value_parser = finite, allow_negative_numbers = true)]
-    first_mode_hz: Option<f64>,
+    pub(crate) first_mode_hz: Option<f64>,
     /// The engine's operating limits (dynamic pressure, mass flow): "off" analyses trims
     /// outside the scramjet envelope too (the paper's Fig. 15 reaches q = 181 kPa at 22 km)
     #[arg(long, value_enum, default_value = "on")]
@@ -39,7 +39,7 @@ pub struct PointArgs {
     #[command(flatten)]
     pub(crate) vehicle: VehicleArgs,
     #[command(flatten)]
-    model: ModelArgs,
+    pub(crate) model: ModelArgs,
 }
 
 /// Output formats of `ahv linearize`.
@@ -271,10 +271,10 @@ pub struct SensitivityArgs {
         requires = "geometry"
     )]
     pub(crate) of: crate::commands::geometric::Of,
-    /// With --geometry: angle of attack in degrees (default: the trim's)
+    /// With --geometry --of coefficients: angle of attack in degrees (default: the trim's)
     #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "geometry")]
     pub(crate) alpha: Option<f64>,
-    /// With --geometry: elevator deflection in degrees (default: the trim's)
+    /// With --geometry --of coefficients: elevator deflection in degrees (default: the trim's)
     #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "geometry")]
     pub(crate) elevator: Option<f64>,
     /// With --geometry: the parameters, comma-separated keys such as body.L,wing.C_W (default: all)

@@ -59,6 +59,15 @@ class Vehicle:
         wall_temperature: float = 310.15,
         parameters: Sequence[str] | None = None,
     ) -> Any: ...
+    def trim_sensitivity(
+        self,
+        mach: float = 8.0,
+        altitude: float = 25000.0,
+        modes: int = 1,
+        viscous: bool = True,
+        structure_temperature: float = 310.15,
+        parameters: Sequence[str] | None = None,
+    ) -> Any: ...
     def structure(self, temperature: float = 310.15, modes: int = 4) -> dict[str, Any]: ...
     def trim_map(
         self,

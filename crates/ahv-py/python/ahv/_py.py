@@ -184,3 +184,41 @@ def sensitivity(result: dict[str, Any]):
         name="geometric_sensitivity",
         attrs=attrs,
     )
+
+
+def trim_sensitivity(result: dict[str, Any]):
+    """`ahv sensitivity --geometry --of trim --json` as an xarray.DataArray over (parameter,
+    quantity) in SI: dα and dδe in radians per unit of the parameter, NaN where not given
+    (the reason in `attrs["unavailable"]`); the trim in `attrs`."""
+    import xarray as xr
+
+    rows = result["parameters"]
+    n = len(result["eta"])
+    names = ["alpha", "elevator", "fer", *[f"eta{i + 1}" for i in range(n)], "LD"]
+
+    def values(r: dict[str, Any]) -> list[float]:
+        if r["dalpha_deg"] is None:
+            return [np.nan] * len(names)
+        return [
+            math.radians(r["dalpha_deg"]),
+            math.radians(r["delevator_deg"]),
+            r["dfer"],
+            *r["deta"],
+            r["dLD"],
+        ]
+
+    data = np.array([values(r) for r in rows], dtype=float).reshape(len(rows), len(names))
+    attrs = {k: v for k, v in result.items() if k != "parameters"}
+    attrs["unavailable"] = {r["key"]: r["unavailable"] for r in rows if r.get("unavailable")}
+    return xr.DataArray(
+        data,
+        dims=("parameter", "quantity"),
+        coords={
+            "parameter": [r["key"] for r in rows],
+            "quantity": names,
+            "unit": ("parameter", [r["unit"] for r in rows]),
+            "value": ("parameter", [r["value"] for r in rows]),
+        },
+        name="trim_sensitivity",
+        attrs=attrs,
+    )

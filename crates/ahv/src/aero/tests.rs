@@ -593,3 +593,63 @@ fn the_tangent_pass_keeps_busemanns_slope_on_grazing_panels() {
     );
     assert!((t[0].cm - exact.cm.eps).abs() <= 1e-10 * exact.cl.eps.abs());
 }
+
+/// A blunt face under the tangent wedge is past detachment: the kernel counts it as the
+/// generic path does (a cube's front face at α = 0, Mach 8).
+#[test]
+fn the_kernel_counts_detached_panels_as_the_generic_path() {
+    let v = |x: f64, y: f64, z: f64| [x, y, z];
+    let vertices = vec![
+        v(0.0, 0.0, 0.0),
+        v(1.0, 0.0, 0.0),
+        v(1.0, 1.0, 0.0),
+        v(0.0, 1.0, 0.0),
+        v(0.0, 0.0, 1.0),
+        v(1.0, 0.0, 1.0),
+        v(1.0, 1.0, 1.0),
+        v(0.0, 1.0, 1.0),
+    ];
+    // Counter-clockwise seen from outside.
+    let quads = [
+        [0, 3, 2, 1],
+        [4, 5, 6, 7],
+        [0, 1, 5, 4],
+        [2, 3, 7, 6],
+        [0, 4, 7, 3],
+        [1, 2, 6, 5],
+    ];
+    let triangles: Vec<[u32; 3]> = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    let mesh = crate::geometry::Mesh::from_triangles(
+        vertices,
+        &triangles,
+        crate::geometry::Component::UserMesh,
+    )
+    .unwrap();
+    let r = Reference {
+        area: 1.0,
+        length: 1.0,
+        moment: [0.5, 0.5, 0.5],
+    };
+    let m = AeroModel::from_mesh(
+        &mesh,
+        |_| {
+            (
+                PressureMethod::TangentWedge,
+                PressureMethod::PrandtlMeyer,
+                DahlemBuckK::Newtonian,
+            )
+        },
+        r,
+    )
+    .unwrap();
+    let c = FlowCondition::new(8.0, 0.0, 0.0);
+    let (slow, fast) = (
+        m.coefficients(&c, None).unwrap(),
+        m.evaluate(&c, None).unwrap(),
+    );
+    assert_eq!(slow.detached_panels, 2, "the front face's two triangles");
+    assert_eq!(fast.detached_panels, slow.detached_panels);
+}

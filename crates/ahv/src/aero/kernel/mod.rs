@@ -590,11 +590,7 @@ pub(crate) fn integrate<L: Lane>(
             let cp_i = join_near_zero(grp, si, cp_i, &t);
             let cp = L::lift(cp_i, s);
             if grp.windward == PressureMethod::TangentWedge {
-                let live = if geometric {
-                    area.simd_gt(splat(0.0))
-                } else {
-                    splat(0.0)
-                };
+                let live = area.simd_gt(splat(0.0));
                 let over = sv.simd_gt(splat(t.detached_sin)) & sv.simd_gt(splat(0.0));
                 sums.detached += (live & over).to_bitmask().count_ones() as usize;
             }

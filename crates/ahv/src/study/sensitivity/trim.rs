@@ -9,7 +9,7 @@
 //!
 //! both exact. `∂r/∂z` is the coupled vehicle's own Jacobian (its tangent pass). `∂r/∂p` at
 //! the trimmed state: the panel kernel's tangent pass along every parameter (geometry, hinge,
-//! c.g., [`super::Seeded`]) with the elevator's section rotation at the moved hinge; the
+//! c.g., as the coefficients above) with the elevator's section rotation at the moved hinge; the
 //! engine in dual numbers (flow path, external-nozzle panels, reference, c.g. and the nose's
 //! section rotation, [`crate::propulsion::Engine::seeded`]); the generalised forces with the
 //! mode shapes' change; and the mass model's `dm`, `dI_yy` in
