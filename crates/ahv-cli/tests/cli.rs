@@ -1500,6 +1500,8 @@ fn geometric_sensitivity_gives_every_parameter_and_refuses_unknown_keys() {
     assert_eq!(keys, ["wing.C_W", "body.L"]);
     let err = refused(ahv().args(["sensitivity", "--geometry", "--parameters", "body.Q"]));
     assert!(err.contains("unknown vehicle parameter 'body.Q'"), "{err}");
+    let err = refused(ahv().args(["sensitivity", "--geometry", "--parameters", "body.L,body.L"]));
+    assert!(err.contains("'body.L' is given twice"), "{err}");
     // The geometric flags need --geometry.
     refused(ahv().args(["sensitivity", "--alpha", "3"]));
 }

@@ -574,7 +574,7 @@ impl Vehicle {
     /// The exact derivatives of the trim — α, δe (rad), δT, η_i and L/D — with respect to the
     /// vehicle's parameters at a Mach number and altitude (`ahv sensitivity --geometry --of
     /// trim --json`), as an `xarray.DataArray` over (parameter, quantity).
-    #[pyo3(signature = (mach=8.0, altitude=25000.0, modes=1, viscous=true, structure_temperature=310.15, parameters=None))]
+    #[pyo3(signature = (mach=8.0, altitude=25000.0, modes=1, viscous=true, structure_temperature=310.15, engine_limits=true, parameters=None))]
     #[allow(clippy::too_many_arguments)] // the Python keyword arguments
     fn trim_sensitivity<'py>(
         &self,
@@ -584,6 +584,7 @@ impl Vehicle {
         modes: i64,
         viscous: bool,
         structure_temperature: f64,
+        engine_limits: bool,
         parameters: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let r = ahv::study::sensitivity::trim::TrimSensitivityRequest {
@@ -592,6 +593,7 @@ impl Vehicle {
             modes: count("modes", modes, 1, 20)?,
             viscous,
             structure_temperature,
+            engine_limits,
             keys: parameters.unwrap_or_default(),
         };
         let d = &self.description;

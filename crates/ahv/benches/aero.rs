@@ -179,6 +179,7 @@ fn sensitivity(c: &mut Criterion) {
             modes: 1,
             viscous,
             structure_temperature: 310.15,
+            engine_limits: true,
             keys: vec![],
         };
         group.bench_function(

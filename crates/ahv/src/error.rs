@@ -200,6 +200,12 @@ pub enum Error {
         /// The key, as given.
         key: String,
     },
+    /// A sensitivity asked twice with respect to the same parameter.
+    #[error("vehicle parameter '{key}' is given twice")]
+    RepeatedParameter {
+        /// The key.
+        key: String,
+    },
     /// A model or method does not provide what was asked of it.
     #[error("{what} is not provided")]
     Unsupported {

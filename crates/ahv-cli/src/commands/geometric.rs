@@ -41,6 +41,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
             modes: args.point.modes,
             viscous: args.point.viscous == OnOff::On,
             structure_temperature: args.point.structure_temperature,
+            engine_limits: args.point.engine_limits == OnOff::On,
             keys: args.parameters.clone(),
         }
         .run(&d)?;

@@ -35,7 +35,7 @@ pub struct PointArgs {
     /// The engine's operating limits (dynamic pressure, mass flow): "off" analyses trims
     /// outside the scramjet envelope too (the paper's Fig. 15 reaches q = 181 kPa at 22 km)
     #[arg(long, value_enum, default_value = "on")]
-    engine_limits: OnOff,
+    pub(crate) engine_limits: OnOff,
     #[command(flatten)]
     pub(crate) vehicle: VehicleArgs,
     #[command(flatten)]
@@ -288,7 +288,8 @@ pub struct SensitivityArgs {
     /// With --geometry: print CSV
     #[arg(long, conflicts_with = "json", requires = "geometry")]
     pub(crate) csv: bool,
-    /// Print JSON: `states, modes[{re, im, frequency_rad_s, damping, kind, participation}]`
+    /// Print JSON: `states, modes[{re, im, frequency_rad_s, damping, kind, participation}]`;
+    /// with --geometry, the sensitivities (docs/sensitivity.md)
     #[arg(long)]
     pub(crate) json: bool,
 }

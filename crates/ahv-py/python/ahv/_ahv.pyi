@@ -66,6 +66,7 @@ class Vehicle:
         modes: int = 1,
         viscous: bool = True,
         structure_temperature: float = 310.15,
+        engine_limits: bool = True,
         parameters: Sequence[str] | None = None,
     ) -> Any: ...
     def structure(self, temperature: float = 310.15, modes: int = 4) -> dict[str, Any]: ...

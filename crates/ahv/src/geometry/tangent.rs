@@ -110,13 +110,11 @@ fn chunk_tangents(
     let mut shell: Shell<D> = body::build_seeded(p0, &p, &d.mesh)?;
     shell.append(elevator::build(&r0, &right, d.mesh.elevator_points));
     shell.append(elevator::build(&l0, &left, d.mesh.elevator_points));
-    if shell.triangles != plain.mesh.triangles || shell.vertices.len() != plain.mesh.vertices.len()
-    {
-        return Err(Error::NotDifferentiable {
-            quantity: "the mesh",
-            reason: "its topology changes with the parameters at this design".into(),
-        });
-    }
+    // Welded and culled on the plain keys: the plain mesh's topology by construction.
+    debug_assert!(
+        shell.triangles == plain.mesh.triangles
+            && shell.vertices.len() == plain.mesh.vertices.len()
+    );
     // Break points that coincide here and part under a parameter's change: the stations
     // change, and the derivative along it is one-sided.
     let (c0, c) = (p0.break_point_candidates(), p.break_point_candidates());

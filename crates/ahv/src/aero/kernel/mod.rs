@@ -450,8 +450,8 @@ pub(crate) struct Seeds<'a> {
 
 impl Seeds<'_> {
     /// Whether a direction moves the freestream: the physics must then run in all
-    /// directions — as it must too for geometric directions with skin friction, where the
-    /// running length enters beside sin δ.
+    /// directions (so must a geometric pass with skin friction, where the running length
+    /// enters beside sin δ: its caller decides that).
     pub(crate) fn moves_freestream(&self) -> bool {
         [self.mach, self.pressure, self.temperature, self.speed]
             .iter()
@@ -514,12 +514,22 @@ pub(crate) fn integrate<L: Lane>(
     let elevator = L::seeded(splat(c.elevator), |j| splat(seeds.elevator[j]));
     let (se, ce) = elevator.sin_cos();
     let geometric = seeds.geometry.iter().any(Option::is_some);
+    // The hinge line and the moment reference carry derivatives only in a geometric pass:
+    // as constants the other tangent passes skip their derivative lanes' arithmetic.
+    let moves_points = seeds.hinge.iter().any(|h| *h != (0.0, 0.0))
+        || seeds.moment.iter().flatten().any(|&m| m != 0.0);
+    let point = |v: f64, d: &dyn Fn(usize) -> f64| {
+        if moves_points {
+            L::seeded(splat(v), |j| splat(d(j)))
+        } else {
+            L::cst(splat(v))
+        }
+    };
     let hinge = (
-        L::seeded(splat(hinge.0), |j| splat(seeds.hinge[j].0)),
-        L::seeded(splat(hinge.1), |j| splat(seeds.hinge[j].1)),
+        point(hinge.0, &|j| seeds.hinge[j].0),
+        point(hinge.1, &|j| seeds.hinge[j].1),
     );
-    let moment: [L; 3] =
-        std::array::from_fn(|a| L::seeded(splat(moment[a]), |j| splat(seeds.moment[j][a])));
+    let moment: [L; 3] = std::array::from_fn(|a| point(moment[a], &|j| seeds.moment[j][a]));
     let mut used = 0;
     let mut shear_acc = [k::<L>(0.0); 6];
     // Lane sums of the generalised forces, reduced once at the end.

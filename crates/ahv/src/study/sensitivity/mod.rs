@@ -118,8 +118,8 @@ impl GeometricSensitivityRequest {
     /// The coefficients and their exact derivatives.
     ///
     /// # Errors
-    /// An invalid description or unknown key; a condition outside the methods' validity; a
-    /// wall temperature outside (0, 1e4] K.
+    /// An invalid description, an unknown or repeated key; a condition outside the methods'
+    /// validity; a wall temperature outside [1, 10⁴] K.
     pub fn run(&self, d: &Description) -> Result<GeometricSensitivity> {
         check(
             "wall temperature (K)",
@@ -183,13 +183,23 @@ impl GeometricSensitivityRequest {
 }
 
 /// The keys asked for, or all of [`PARAMETERS`] for none.
+///
+/// # Errors
+/// [`Error::UnknownParameter`]; [`Error::RepeatedParameter`] for a key given twice (each
+/// direction of a pass is seeded by its key).
 fn resolve(keys: &[String]) -> Result<Vec<&'static str>> {
     if keys.is_empty() {
         return Ok(PARAMETERS.iter().map(|p| p.key).collect());
     }
-    keys.iter()
-        .map(|k| Parameter::lookup(k).map(|p| p.key))
-        .collect()
+    let mut out: Vec<&'static str> = Vec::with_capacity(keys.len());
+    for k in keys {
+        let key = Parameter::lookup(k)?.key;
+        if out.contains(&key) {
+            return Err(Error::RepeatedParameter { key: key.into() });
+        }
+        out.push(key);
+    }
+    Ok(out)
 }
 
 /// The vehicle's derivatives with respect to its parameters, ready to seed the kernel.

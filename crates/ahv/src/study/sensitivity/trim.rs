@@ -53,6 +53,8 @@ pub struct TrimSensitivityRequest {
     pub viscous: bool,
     /// Structural (and wall) temperature (K).
     pub structure_temperature: f64,
+    /// The engine's operating limits (dynamic pressure, mass flow) bound the trim.
+    pub engine_limits: bool,
     /// The parameters ([`Parameter::key`]); empty for all.
     pub keys: Vec<String>,
 }
@@ -150,7 +152,10 @@ impl TrimSensitivityRequest {
             .with_modes(self.modes)
             .with_viscous(self.viscous)
             .with_structure_temperature(self.structure_temperature);
-        let vehicle = Vehicle::new(d, options)?;
+        let mut vehicle = Vehicle::new(d, options)?;
+        if !self.engine_limits {
+            vehicle = vehicle.without_engine_limits();
+        }
         let t = crate::trim::trim(&vehicle, self.mach, self.altitude)?;
         let x = t.state.clone();
         let u = [t.elevator, t.fer];
@@ -628,6 +633,7 @@ mod tests {
                 modes: 1,
                 viscous,
                 structure_temperature: 310.15,
+                engine_limits: true,
                 keys: keys.iter().map(|k| k.to_string()).collect(),
             };
             let s = request.run(&d).unwrap();
