@@ -1484,6 +1484,8 @@ fn geometric_sensitivity_gives_every_parameter_and_refuses_unknown_keys() {
     assert!(
         row("wing.x_te")["dCL"].is_null() && row("wing.x_te")["not_differentiable"].is_string()
     );
+    // No δT given with α and δe: no C_T.
+    assert!(v.get("CT").is_none() && row("body.L").get("dCT").is_none());
     // At the trim when no α is given; a subset of parameters, in order.
     let csv = stdout(&[
         "sensitivity",
@@ -1498,6 +1500,13 @@ fn geometric_sensitivity_gives_every_parameter_and_refuses_unknown_keys() {
         .map(|l| l.split(',').next().unwrap())
         .collect();
     assert_eq!(keys, ["wing.C_W", "body.L"]);
+    // At the trim, C_T at the trim's δT: every row has its dCT.
+    assert!(
+        csv.lines()
+            .skip(1)
+            .all(|l| l.split(',').nth(9).is_some_and(|c| !c.is_empty())),
+        "{csv}"
+    );
     let err = refused(ahv().args(["sensitivity", "--geometry", "--parameters", "body.Q"]));
     assert!(err.contains("unknown vehicle parameter 'body.Q'"), "{err}");
     let err = refused(ahv().args(["sensitivity", "--geometry", "--parameters", "body.L,body.L"]));

@@ -539,9 +539,9 @@ impl Vehicle {
     /// The exact derivatives of C_L, C_D, C_m, C_A, C_N and L/D with respect to the vehicle's
     /// parameters at one condition (`ahv sensitivity --geometry --json`), as an
     /// `xarray.DataArray` over (parameter, coefficient); α and δe in radians, the wall at
-    /// `wall_temperature` (K) when `viscous`, `parameters` keys such as `"body.L"` (all when
-    /// `None`).
-    #[pyo3(signature = (mach, alpha, elevator=0.0, altitude=25000.0, viscous=true, wall_temperature=310.15, parameters=None))]
+    /// `wall_temperature` (K) when `viscous`, C_T too with a fuel equivalence ratio `fer`,
+    /// `parameters` keys such as `"body.L"` (all when `None`).
+    #[pyo3(signature = (mach, alpha, elevator=0.0, altitude=25000.0, viscous=true, wall_temperature=310.15, fer=None, parameters=None))]
     #[allow(clippy::too_many_arguments)] // the Python keyword arguments
     fn geometric_sensitivity<'py>(
         &self,
@@ -552,6 +552,7 @@ impl Vehicle {
         altitude: f64,
         viscous: bool,
         wall_temperature: f64,
+        fer: Option<f64>,
         parameters: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let r = ahv::study::sensitivity::GeometricSensitivityRequest {
@@ -561,6 +562,7 @@ impl Vehicle {
             elevator,
             viscous,
             wall_temperature,
+            fer,
             keys: parameters.unwrap_or_default(),
         };
         let d = &self.description;

@@ -126,9 +126,11 @@ def test_geometric_sensitivity_is_a_labelled_array_equal_to_the_cli(vehicle):
             assert float(rows[key]["d" + c]) == pytest.approx(
                 float(s.sel(parameter=key, coefficient=c)), rel=1e-6
             )
-    # Some parameters, in the order asked.
-    few = vehicle.geometric_sensitivity(8.0, 0.05, parameters=["wing.C_W", "body.L"])
+    # Some parameters, in the order asked; C_T with a δT.
+    few = vehicle.geometric_sensitivity(8.0, 0.05, fer=0.3, parameters=["wing.C_W", "body.L"])
     assert list(few.parameter.values) == ["wing.C_W", "body.L"]
+    assert list(few.coefficient.values)[-1] == "CT" and few.attrs["CT"] > 0
+    assert np.isfinite(few.sel(coefficient="CT")).all()
 
 
 def test_trim_sensitivity_is_a_labelled_array_and_moves_the_trim_as_predicted(vehicle):

@@ -162,6 +162,7 @@ fn sensitivity(c: &mut Criterion) {
             elevator: 2f64.to_radians(),
             viscous,
             wall_temperature: 310.15,
+            fer: None,
             keys: vec![],
         };
         group.bench_function(

@@ -30,9 +30,10 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
         )));
     }
     if args.of == Of::Trim {
-        if args.alpha.is_some() || args.elevator.is_some() {
+        if args.alpha.is_some() || args.elevator.is_some() || args.fer.is_some() {
             return Err(crate::bad_input(anyhow::anyhow!(
-                "--of trim differentiates the trim itself: --alpha and --elevator do not apply"
+                "--of trim differentiates the trim itself: --alpha, --elevator and --fer do not \
+                 apply"
             )));
         }
         let s = TrimSensitivityRequest {
@@ -54,8 +55,8 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let (alpha, elevator) = match (args.alpha, args.elevator) {
-        (Some(a), Some(e)) => (a.to_radians(), e.to_radians()),
+    let (alpha, elevator, fer) = match (args.alpha, args.elevator) {
+        (Some(a), Some(e)) => (a.to_radians(), e.to_radians(), args.fer),
         (a, e) => {
             let t = TrimRequest {
                 mach: args.mach,
@@ -67,6 +68,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
             (
                 a.map_or(t.alpha, f64::to_radians),
                 e.map_or(t.elevator, f64::to_radians),
+                Some(args.fer.unwrap_or(t.fer)),
             )
         }
     };
@@ -77,6 +79,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
         elevator,
         viscous: args.point.viscous == OnOff::On,
         wall_temperature: args.point.structure_temperature,
+        fer,
         keys: args.parameters.clone(),
     }
     .run(&d)?;
@@ -97,11 +100,11 @@ fn cell(x: Option<f64>) -> String {
 /// One row per parameter: key, unit, value, the derivatives, and why not where they do not
 /// exist.
 pub fn to_csv(s: &GeometricSensitivity) -> String {
-    let mut out = String::from("key,unit,value,dCL,dCD,dCm,dCA,dCN,dLD,not_differentiable\n");
+    let mut out = String::from("key,unit,value,dCL,dCD,dCm,dCA,dCN,dLD,dCT,not_differentiable\n");
     for r in &s.parameters {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},\"{}\"",
             r.key,
             r.unit,
             r.value,
@@ -111,6 +114,7 @@ pub fn to_csv(s: &GeometricSensitivity) -> String {
             cell(r.ca),
             cell(r.cn),
             cell(r.lift_to_drag),
+            cell(r.ct),
             r.not_differentiable
                 .as_deref()
                 .unwrap_or("")
@@ -121,8 +125,12 @@ pub fn to_csv(s: &GeometricSensitivity) -> String {
 }
 
 fn table(s: &GeometricSensitivity) -> String {
+    let thrust = match (s.fer, s.ct) {
+        (Some(fer), Some(ct)) => format!(", CT = {ct:.6} at δT = {fer:.4}"),
+        _ => String::new(),
+    };
     let mut out = format!(
-        "Mach {} at {} m, α = {:.4}°, δe = {:.4}°{}: CL = {:.6}, CD = {:.6}, Cm = {:.6}, L/D = {:.4}\n\
+        "Mach {} at {} m, α = {:.4}°, δe = {:.4}°{}: CL = {:.6}, CD = {:.6}, Cm = {:.6}, L/D = {:.4}{thrust}\n\
          derivatives per unit of each parameter as the vehicle file writes it\n",
         s.mach,
         s.altitude_m,
@@ -134,11 +142,15 @@ fn table(s: &GeometricSensitivity) -> String {
         s.cm,
         s.lift_to_drag
     );
-    let _ = writeln!(
+    let _ = write!(
         out,
         "{:<30} {:>5} {:>11} {:>13} {:>13} {:>13} {:>13}",
         "parameter", "unit", "value", "dCL", "dCD", "dCm", "d(L/D)"
     );
+    if s.ct.is_some() {
+        let _ = write!(out, " {:>13}", "dCT");
+    }
+    out.push('\n');
     for r in &s.parameters {
         let _ = write!(out, "{:<30} {:>5} {:>11.5}", r.key, r.unit, r.value);
         match &r.not_differentiable {
@@ -148,6 +160,9 @@ fn table(s: &GeometricSensitivity) -> String {
             None => {
                 for v in [r.cl, r.cd, r.cm, r.lift_to_drag] {
                     let _ = write!(out, " {:>13}", cell(v));
+                }
+                if s.ct.is_some() {
+                    let _ = write!(out, " {:>13}", cell(r.ct));
                 }
                 out.push('\n');
             }

@@ -277,6 +277,10 @@ pub struct SensitivityArgs {
     /// With --geometry --of coefficients: elevator deflection in degrees (default: the trim's)
     #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "geometry")]
     pub(crate) elevator: Option<f64>,
+    /// With --geometry --of coefficients: fuel equivalence ratio δT for C_T (default: the
+    /// trim's when α and δe are the trim's, else no C_T)
+    #[arg(long, value_name = "FER", value_parser = finite, requires = "geometry")]
+    pub(crate) fer: Option<f64>,
     /// With --geometry: the parameters, comma-separated keys such as body.L,wing.C_W (default: all)
     #[arg(
         long,

@@ -57,6 +57,7 @@ class Vehicle:
         altitude: float = 25000.0,
         viscous: bool = True,
         wall_temperature: float = 310.15,
+        fer: float | None = None,
         parameters: Sequence[str] | None = None,
     ) -> Any: ...
     def trim_sensitivity(

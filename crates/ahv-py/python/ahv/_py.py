@@ -159,15 +159,16 @@ SENSITIVITY_COLUMNS = ("dCL", "dCD", "dCm", "dCA", "dCN", "dLD")
 
 def sensitivity(result: dict[str, Any]):
     """`ahv sensitivity --geometry --json` as an xarray.DataArray over (parameter,
-    coefficient): NaN where a derivative does not exist (the reason in
+    coefficient; CT with a δT): NaN where a derivative does not exist (the reason in
     `attrs["not_differentiable"]`); the coefficients at the condition in `attrs`."""
     import xarray as xr
 
     rows = result["parameters"]
+    columns = SENSITIVITY_COLUMNS + (("dCT",) if result.get("CT") is not None else ())
     data = np.array(
-        [[np.nan if r[c] is None else r[c] for c in SENSITIVITY_COLUMNS] for r in rows],
+        [[np.nan if r.get(c) is None else r[c] for c in columns] for r in rows],
         dtype=float,
-    ).reshape(len(rows), len(SENSITIVITY_COLUMNS))
+    ).reshape(len(rows), len(columns))
     attrs = {k: v for k, v in result.items() if k != "parameters"}
     attrs["not_differentiable"] = {
         r["key"]: r["not_differentiable"] for r in rows if r.get("not_differentiable")
@@ -177,7 +178,7 @@ def sensitivity(result: dict[str, Any]):
         dims=("parameter", "coefficient"),
         coords={
             "parameter": [r["key"] for r in rows],
-            "coefficient": [c[1:] for c in SENSITIVITY_COLUMNS],
+            "coefficient": [c[1:] for c in columns],
             "unit": ("parameter", [r["unit"] for r in rows]),
             "value": ("parameter", [r["value"] for r in rows]),
         },

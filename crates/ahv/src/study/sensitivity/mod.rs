@@ -39,6 +39,9 @@ pub struct GeometricSensitivityRequest {
     pub viscous: bool,
     /// Wall temperature (K) of the viscous evaluation.
     pub wall_temperature: f64,
+    /// Fuel equivalence ratio δT for the thrust coefficient C_T (the rigid engine at this
+    /// α, no bending); `None` leaves C_T out.
+    pub fer: Option<f64>,
     /// The parameters ([`Parameter::key`]); empty for all of [`PARAMETERS`].
     pub keys: Vec<String>,
 }
@@ -73,6 +76,9 @@ pub struct CoefficientSensitivity {
     /// d(L/D)/dp.
     #[serde(rename = "dLD")]
     pub lift_to_drag: Option<f64>,
+    /// dC_T/dp, with a δT.
+    #[serde(rename = "dCT", skip_serializing_if = "Option::is_none")]
+    pub ct: Option<f64>,
     /// Why the derivatives do not exist, if they do not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub not_differentiable: Option<String>,
@@ -110,6 +116,12 @@ pub struct GeometricSensitivity {
     pub cn: f64,
     /// L/D.
     pub lift_to_drag: f64,
+    /// δT of C_T, if asked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fer: Option<f64>,
+    /// The engine's thrust coefficient C_T at δT (eq. 35 over q∞S), if asked.
+    #[serde(rename = "CT", skip_serializing_if = "Option::is_none")]
+    pub ct: Option<f64>,
     /// One row per parameter, in request order.
     pub parameters: Vec<CoefficientSensitivity>,
 }
@@ -141,11 +153,53 @@ impl GeometricSensitivityRequest {
         let viscous = self.viscous.then_some((&fs, &thermal));
         let seeded = Seeded::new(d, &model, &keys)?;
         let (k, dk) = seeded.coefficients(&model, &c, viscous)?;
+        // C_T: the engine at this condition, and in dual numbers along each parameter.
+        let thrust = match self.fer {
+            Some(fer) => {
+                let engine = crate::propulsion::Engine::new(&g, d);
+                let at = |e: &crate::propulsion::Engine<num_dual::Dual64>| {
+                    let cst = num_dual::Dual64::from;
+                    e.evaluate(
+                        cst(self.mach),
+                        cst(air.pressure),
+                        cst(air.temperature),
+                        cst(self.alpha),
+                        cst(fer),
+                        cst(0.0),
+                    )
+                    .map(|r| r.ct)
+                };
+                let ct = engine
+                    .evaluate(
+                        self.mach,
+                        air.pressure,
+                        air.temperature,
+                        self.alpha,
+                        fer,
+                        0.0,
+                    )?
+                    .ct;
+                let slopes = keys
+                    .iter()
+                    .zip(&seeded.tangents)
+                    .map(|(&key, t)| match t {
+                        Ok(t) => {
+                            let seed = crate::parameters::Along { key: Some(key) };
+                            at(&trim::seeded_engine(&g, &engine, t, d, &seed)).map(|x| Some(x.eps))
+                        }
+                        Err(_) => Ok(None),
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                Some((ct, slopes))
+            }
+            None => None,
+        };
         let rows = keys
             .iter()
             .zip(&dk)
             .zip(&seeded.tangents)
-            .map(|((key, t), tangent)| {
+            .enumerate()
+            .map(|(i, ((key, t), tangent))| {
                 let p = Parameter::lookup(key).expect("resolved above");
                 let ld = (t.cl * k.cd - k.cl * t.cd) / (k.cd * k.cd);
                 let why = tangent.as_ref().err().map(ToString::to_string);
@@ -161,6 +215,7 @@ impl GeometricSensitivityRequest {
                     ca: some(t.ca),
                     cn: some(t.cn),
                     lift_to_drag: some(ld),
+                    ct: thrust.as_ref().and_then(|(_, slopes)| slopes[i]),
                     not_differentiable: why,
                 }
             })
@@ -177,6 +232,8 @@ impl GeometricSensitivityRequest {
             ca: k.ca,
             cn: k.cn,
             lift_to_drag: k.cl / k.cd,
+            fer: self.fer,
+            ct: thrust.map(|(ct, _)| ct),
             parameters: rows,
         })
     }
@@ -339,6 +396,7 @@ mod tests {
                 elevator: 5f64.to_radians(),
                 viscous,
                 wall_temperature: 310.15,
+                fer: Some(0.3),
                 keys: vec![],
             };
             let s = request.run(&d).unwrap();
@@ -361,9 +419,13 @@ mod tests {
                 } else {
                     model.evaluate(&c, None).unwrap()
                 };
-                [k.cl, k.cd, k.cm]
+                let ct = crate::propulsion::Engine::new(&g, e)
+                    .evaluate(8.0, air.pressure, air.temperature, request.alpha, 0.3, 0.0)
+                    .unwrap()
+                    .ct;
+                [k.cl, k.cd, k.cm, ct]
             };
-            let fd: Vec<Option<[f64; 3]>> = s
+            let fd: Vec<Option<[f64; 4]>> = s
                 .parameters
                 .iter()
                 .map(|row| {
@@ -379,8 +441,8 @@ mod tests {
                     Some(std::array::from_fn(|q| (a[q] - b[q]) / (2.0 * h)))
                 })
                 .collect();
-            for q in 0..3 {
-                let exact = |row: &CoefficientSensitivity| [row.cl, row.cd, row.cm][q];
+            for q in 0..4 {
+                let exact = |row: &CoefficientSensitivity| [row.cl, row.cd, row.cm, row.ct][q];
                 // Per unit of each parameter; scaled by the parameter to compare across them.
                 let scale = s
                     .parameters
@@ -396,7 +458,7 @@ mod tests {
                         err <= 1e-6 * scale,
                         "viscous {viscous}, {} d{}: exact {e:e}, central difference {:e}",
                         row.key,
-                        ["CL", "CD", "Cm"][q],
+                        ["CL", "CD", "Cm", "CT"][q],
                         f[q]
                     );
                 }

@@ -548,7 +548,7 @@ impl<'a> ParameterPartials<'a> {
 
 /// The engine of `g` in dual numbers along one parameter: its flow path and external-nozzle
 /// panels from the geometry's derivatives, the rest of `d` through `seed`.
-fn seeded_engine(
+pub(crate) fn seeded_engine(
     g: &Geometry,
     plain: &Engine,
     t: &crate::geometry::GeometryTangent,
