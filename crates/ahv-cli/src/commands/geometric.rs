@@ -49,7 +49,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
         if args.json {
             println!("{}", serde_json::to_string_pretty(&s)?);
         } else if args.csv {
-            print!("{}", trim_csv(&s));
+            print!("{}", ahv::study::sensitivity::trim::to_csv(&s));
         } else {
             print!("{}", trim_table(&s));
         }
@@ -86,7 +86,7 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&s)?);
     } else if args.csv {
-        print!("{}", to_csv(&s));
+        print!("{}", ahv::study::sensitivity::to_csv(&s));
     } else {
         print!("{}", table(&s));
     }
@@ -95,33 +95,6 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
 
 fn cell(x: Option<f64>) -> String {
     x.map_or_else(String::new, |v| format!("{v:.6e}"))
-}
-
-/// One row per parameter: key, unit, value, the derivatives, and why not where they do not
-/// exist.
-pub fn to_csv(s: &GeometricSensitivity) -> String {
-    let mut out = String::from("key,unit,value,dCL,dCD,dCm,dCA,dCN,dLD,dCT,not_differentiable\n");
-    for r in &s.parameters {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},\"{}\"",
-            r.key,
-            r.unit,
-            r.value,
-            cell(r.cl),
-            cell(r.cd),
-            cell(r.cm),
-            cell(r.ca),
-            cell(r.cn),
-            cell(r.lift_to_drag),
-            cell(r.ct),
-            r.not_differentiable
-                .as_deref()
-                .unwrap_or("")
-                .replace('"', "'")
-        );
-    }
-    out
 }
 
 fn table(s: &GeometricSensitivity) -> String {
@@ -167,36 +140,6 @@ fn table(s: &GeometricSensitivity) -> String {
                 out.push('\n');
             }
         }
-    }
-    out
-}
-
-fn eta_cells(eta: Option<&Vec<f64>>, n: usize) -> Vec<String> {
-    (0..n).map(|i| cell(eta.map(|e| e[i]))).collect()
-}
-
-/// One row per parameter: key, unit, value, dα (deg), dδe (deg), dδT, dη_i, d(L/D).
-pub fn trim_csv(s: &TrimSensitivity) -> String {
-    let n = s.eta.len();
-    let etas: Vec<String> = (1..=n).map(|i| format!("deta{i}")).collect();
-    let mut out = format!(
-        "key,unit,value,dalpha_deg,delevator_deg,dfer,{},dLD,unavailable\n",
-        etas.join(",")
-    );
-    for r in &s.parameters {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},\"{}\"",
-            r.key,
-            r.unit,
-            r.value,
-            cell(r.alpha.map(f64::to_degrees)),
-            cell(r.elevator.map(f64::to_degrees)),
-            cell(r.fer),
-            eta_cells(r.eta.as_ref(), n).join(","),
-            cell(r.lift_to_drag),
-            r.unavailable.as_deref().unwrap_or("").replace('"', "'")
-        );
     }
     out
 }

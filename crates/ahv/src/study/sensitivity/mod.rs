@@ -11,6 +11,8 @@
 //! and the c.g.; the reference area S and chord c̄ enter as `∂C/∂S = −C/S`,
 //! `∂C_m/∂c̄ = −C_m/c̄`. `d(L/D) = (dC_L C_D − C_L dC_D)/C_D²`.
 
+use std::fmt::Write as _;
+
 use serde::Serialize;
 
 use crate::aero::{AeroModel, FlowCondition, kernel};
@@ -237,6 +239,38 @@ impl GeometricSensitivityRequest {
             parameters: rows,
         })
     }
+}
+
+/// The rows as CSV: key, unit, value, the derivatives (empty where they do not exist), and
+/// why not (`ahv sensitivity --geometry --csv`).
+pub fn to_csv(s: &GeometricSensitivity) -> String {
+    let mut out = String::from("key,unit,value,dCL,dCD,dCm,dCA,dCN,dLD,dCT,not_differentiable\n");
+    for r in &s.parameters {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            r.key,
+            r.unit,
+            r.value,
+            cell(r.cl),
+            cell(r.cd),
+            cell(r.cm),
+            cell(r.ca),
+            cell(r.cn),
+            cell(r.lift_to_drag),
+            cell(r.ct),
+            r.not_differentiable
+                .as_deref()
+                .unwrap_or("")
+                .replace('"', "'")
+        );
+    }
+    out
+}
+
+/// A derivative as a CSV cell: empty where it does not exist.
+pub(crate) fn cell(x: Option<f64>) -> String {
+    x.map_or_else(String::new, |v| format!("{v:.6e}"))
 }
 
 /// The keys asked for, or all of [`PARAMETERS`] for none.

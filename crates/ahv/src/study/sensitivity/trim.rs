@@ -27,7 +27,9 @@ use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;
 use serde::Serialize;
 
-use super::{Seeded, resolve};
+use std::fmt::Write as _;
+
+use super::{Seeded, cell, resolve};
 use crate::aero::{FlowCondition, kernel};
 use crate::atmosphere::us76;
 use crate::description::Description;
@@ -544,6 +546,37 @@ impl<'a> ParameterPartials<'a> {
         rates[index::Q] -= m0 / inertia * di;
         Ok((rates, (forces.lift / forces.drag).eps))
     }
+}
+
+fn eta_cells(eta: Option<&Vec<f64>>, n: usize) -> Vec<String> {
+    (0..n).map(|i| cell(eta.map(|e| e[i]))).collect()
+}
+
+/// The rows as CSV: key, unit, value, dα (deg), dδe (deg), dδT, dη_i, d(L/D), and why not
+/// (`ahv sensitivity --geometry --of trim --csv`).
+pub fn to_csv(s: &TrimSensitivity) -> String {
+    let n = s.eta.len();
+    let etas: Vec<String> = (1..=n).map(|i| format!("deta{i}")).collect();
+    let mut out = format!(
+        "key,unit,value,dalpha_deg,delevator_deg,dfer,{},dLD,unavailable\n",
+        etas.join(",")
+    );
+    for r in &s.parameters {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},\"{}\"",
+            r.key,
+            r.unit,
+            r.value,
+            cell(r.alpha.map(f64::to_degrees)),
+            cell(r.elevator.map(f64::to_degrees)),
+            cell(r.fer),
+            eta_cells(r.eta.as_ref(), n).join(","),
+            cell(r.lift_to_drag),
+            r.unavailable.as_deref().unwrap_or("").replace('"', "'")
+        );
+    }
+    out
 }
 
 /// The engine of `g` in dual numbers along one parameter: its flow path and external-nozzle
