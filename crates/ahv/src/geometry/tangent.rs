@@ -66,14 +66,32 @@ impl Geometry {
     /// [`Error::InvalidVehicle`] as [`Geometry::new`]; [`Error::UnknownParameter`] for a key that is
     /// no parameter.
     pub fn tangents(d: &Description, keys: &[&str]) -> Result<Vec<Result<GeometryTangent>>> {
-        let plain = Geometry::new(d)?;
+        Geometry::new(d)?.tangents_of(d, keys)
+    }
+
+    /// [`Geometry::tangents`] of this geometry, which `d` generated (not regenerated).
+    ///
+    /// # Errors
+    /// As [`Geometry::tangents`]; [`Error::Unsupported`] with the elevators deflected (the
+    /// derivatives are of the undeflected vehicle).
+    pub fn tangents_of(
+        &self,
+        d: &Description,
+        keys: &[&str],
+    ) -> Result<Vec<Result<GeometryTangent>>> {
+        if self.elevator_deflection() != 0.0 {
+            return Err(Error::Unsupported {
+                what: "geometric derivatives of a geometry with its elevators deflected",
+            });
+        }
+        let plain = self;
         let keys = keys
             .iter()
             .map(|k| Parameter::lookup(k).map(|p| p.key))
             .collect::<Result<Vec<_>>>()?;
         let mut out = Vec::with_capacity(keys.len());
         for chunk in keys.chunks(CHUNK) {
-            out.extend(chunk_tangents(&plain, d, chunk)?);
+            out.extend(chunk_tangents(plain, d, chunk)?);
         }
         Ok(out)
     }

@@ -153,7 +153,7 @@ impl GeometricSensitivityRequest {
         };
         let thermal = ThermalModel::from_description(d)?.with_fixed_wall(self.wall_temperature);
         let viscous = self.viscous.then_some((&fs, &thermal));
-        let seeded = Seeded::new(d, &model, &keys)?;
+        let seeded = Seeded::new(d, &g, &model, &keys)?;
         let (k, dk) = seeded.coefficients(&model, &c, viscous)?;
         // C_T: the engine at this condition, and in dual numbers along each parameter.
         let thrust = match self.fer {
@@ -304,8 +304,15 @@ pub(crate) struct Seeded {
 }
 
 impl Seeded {
-    pub(crate) fn new(d: &Description, model: &AeroModel, keys: &[&'static str]) -> Result<Seeded> {
-        let tangents = Geometry::tangents(d, keys)?;
+    /// The derivatives of `g` (the geometry of `d`, undeflected) and `model` (its panel model)
+    /// with respect to `keys`.
+    pub(crate) fn new(
+        d: &Description,
+        g: &Geometry,
+        model: &AeroModel,
+        keys: &[&'static str],
+    ) -> Result<Seeded> {
+        let tangents = g.tangents_of(d, keys)?;
         let batch = tangents
             .iter()
             .map(|t| {

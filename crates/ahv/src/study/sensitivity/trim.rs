@@ -282,6 +282,8 @@ struct ParameterPartials<'a> {
     aero: Vec<AeroPartial>,
     base: crate::aero::Coefficients<f64>,
     base_modal: Vec<f64>,
+    /// The freestream at the state.
+    air: crate::atmosphere::AtmosphereState<f64>,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -306,8 +308,8 @@ impl<'a> ParameterPartials<'a> {
         keys: &[&'static str],
     ) -> Result<ParameterPartials<'a>> {
         let model = vehicle.aero();
-        let tangents = Seeded::new(d, model, keys)?;
         let geometry = Geometry::new(d)?;
+        let tangents = Seeded::new(d, &geometry, model, keys)?;
         let beam = vehicle.beam();
         let n = beam.modes.len();
         let eta = &x[index::RIGID..index::RIGID + n];
@@ -446,6 +448,7 @@ impl<'a> ParameterPartials<'a> {
             aero,
             base,
             base_modal,
+            air,
         })
     }
 
@@ -459,7 +462,7 @@ impl<'a> ParameterPartials<'a> {
         let beam = vehicle.beam();
         let n = beam.modes.len();
         let eta = &x[index::RIGID..index::RIGID + n];
-        let air = us76(x[index::H])?;
+        let air = &self.air;
         let v = x[index::V];
         let mach = v / air.speed_of_sound;
         let cst = Dual64::from;
