@@ -439,10 +439,11 @@ pub(crate) struct Seeds<'a> {
     pub pressure: [f64; N],
     pub temperature: [f64; N],
     pub speed: [f64; N],
-    /// The panels' geometry (per mesh panel, undeflected elevators), the elevator hinge line
-    /// `(x, z)` and the moment reference point, changing along each direction: the vehicle's
-    /// parameters ([`crate::geometry::Geometry::tangents`]). A pass with any of them runs its
-    /// physics in all directions (the running length enters the friction beside sin δ).
+    /// The panels' geometry (in this batch's order, [`Batch::reorder`]; undeflected
+    /// elevators), the elevator hinge line `(x, z)` and the moment reference point, changing
+    /// along each direction: the vehicle's parameters
+    /// ([`crate::geometry::Geometry::tangents`]). With skin friction the caller runs such a
+    /// pass with the physics in all directions (the running length enters beside sin δ).
     pub geometry: [Option<&'a BatchTangent>; N],
     pub hinge: [(f64, f64); N],
     pub moment: [[f64; 3]; N],
@@ -513,7 +514,7 @@ pub(crate) fn integrate<L: Lane>(
     let dir = [ca * cb, k::<L>(sb), sa * cb];
     let elevator = L::seeded(splat(c.elevator), |j| splat(seeds.elevator[j]));
     let (se, ce) = elevator.sin_cos();
-    let geometric = seeds.geometry.iter().any(Option::is_some);
+    let geometric = seeds.moves_geometry();
     // The hinge line and the moment reference carry derivatives only in a geometric pass:
     // as constants the other tangent passes skip their derivative lanes' arithmetic.
     let moves_points = seeds.hinge.iter().any(|h| *h != (0.0, 0.0))
