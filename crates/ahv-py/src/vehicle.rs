@@ -606,6 +606,42 @@ impl Vehicle {
             .call1((value,))
     }
 
+    /// The exact derivatives of the design-point poles and δe → γ zeros, the trim following,
+    /// with respect to the vehicle's parameters (`ahv sensitivity --geometry --of poles
+    /// --json`), as a complex `xarray.DataArray` over (parameter, root): d(Re) + i d(Im) in
+    /// 1/s per unit of the parameter.
+    #[pyo3(signature = (mach=8.0, altitude=25000.0, modes=1, viscous=true, structure_temperature=310.15, engine_limits=true, parameters=None))]
+    #[allow(clippy::too_many_arguments)] // the Python keyword arguments
+    fn pole_sensitivity<'py>(
+        &self,
+        py: Python<'py>,
+        mach: f64,
+        altitude: f64,
+        modes: i64,
+        viscous: bool,
+        structure_temperature: f64,
+        engine_limits: bool,
+        parameters: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = ahv::study::sensitivity::poles::PoleSensitivityRequest {
+            trim: ahv::study::sensitivity::trim::TrimSensitivityRequest {
+                mach,
+                altitude,
+                modes: count("modes", modes, 1, 20)?,
+                viscous,
+                structure_temperature,
+                engine_limits,
+                keys: parameters.unwrap_or_default(),
+            },
+        };
+        let d = &self.description;
+        let text = json(&py.detach(|| r.run(d)).py()?)?;
+        let value = py.import("json")?.call_method1("loads", (text,))?;
+        py.import("ahv._py")?
+            .getattr("pole_sensitivity")?
+            .call1((value,))
+    }
+
     /// The beam's modes at a structural temperature (K) (`ahv structure --json`).
     #[pyo3(signature = (temperature=310.15, modes=4))]
     fn structure<'py>(

@@ -150,3 +150,36 @@ def test_trim_sensitivity_is_a_labelled_array_and_moves_the_trim_as_predicted(ve
     predicted = base.alpha + float(s.sel(parameter="wing.C_W", quantity="alpha")) * 0.0003
     assert moved.alpha != base.alpha
     assert abs(moved.alpha - predicted) < 0.02 * abs(moved.alpha - base.alpha)
+
+
+def test_pole_sensitivity_is_a_complex_labelled_array_and_moves_the_poles_as_predicted(vehicle):
+    s = vehicle.pole_sensitivity(mach=8.0, altitude=25_000.0, viscous=False,
+                                 parameters=["wing.C_W", "mass.taper"])
+    assert s.dims == ("parameter", "root")
+    assert s.dtype == complex
+    assert np.isnan(s.sel(parameter="mass.taper")).all()
+    assert "not built" in s.attrs["unavailable"]["mass.taper"]
+    kinds = list(s.root_kind.values)
+    assert "pole" in kinds and "zero" in kinds
+    values = s.root_value.values
+    unstable = [i for i, r in enumerate(s.root.values)
+                if r.endswith("short period") and values[i].real > 0]
+    assert len(unstable) == 1
+    k = unstable[0]
+    # Against linearizing the vehicle changed by ±0.5 % at its own trims: the central
+    # difference agrees to second order (within 1 % of the change).
+    import ahv
+
+    def unstable_pole(c_w: str) -> float:
+        toml = vehicle.to_toml().replace("C_W = 0.03", f"C_W = {c_w}")
+        assert toml != vehicle.to_toml()
+        model = ahv.Vehicle.from_toml(toml).model(viscous=False)
+        poles = model.linearize(model.trim(mach=8.0, altitude=25_000.0)).poles()
+        return max(p.real for p in poles
+                   if abs(p.imag) < 1e-12 and abs(p.real - values[k].real) < 0.5)
+
+    up, down = unstable_pole("0.03015"), unstable_pole("0.02985")
+    exact = float(s.sel(parameter="wing.C_W").values[k].real)
+    central = (up - down) / 0.0003
+    assert up != down
+    assert abs(central - exact) < 0.01 * abs(exact)

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use ahv::study::sensitivity::poles::{PoleSensitivity, PoleSensitivityRequest};
 use ahv::study::sensitivity::trim::{TrimSensitivity, TrimSensitivityRequest};
 use ahv::study::sensitivity::{GeometricSensitivity, GeometricSensitivityRequest};
 use ahv::study::trim::TrimRequest;
@@ -18,6 +19,8 @@ pub enum Of {
     Coefficients,
     /// The trim's α, δe, δT, η and L/D (implicit-function theorem at the trim)
     Trim,
+    /// The design-point poles and δe → γ zeros, the trim following
+    Poles,
 }
 
 /// Runs `ahv sensitivity --geometry`.
@@ -29,14 +32,14 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
              --first-mode-hz do not apply"
         )));
     }
-    if args.of == Of::Trim {
+    if args.of != Of::Coefficients {
         if args.alpha.is_some() || args.elevator.is_some() || args.fer.is_some() {
             return Err(crate::bad_input(anyhow::anyhow!(
-                "--of trim differentiates the trim itself: --alpha, --elevator and --fer do not \
-                 apply"
+                "--of trim and --of poles differentiate at the trim itself: --alpha, --elevator \
+                 and --fer do not apply"
             )));
         }
-        let s = TrimSensitivityRequest {
+        let request = TrimSensitivityRequest {
             mach: args.mach,
             altitude: args.altitude,
             modes: args.point.modes,
@@ -44,8 +47,19 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
             structure_temperature: args.point.structure_temperature,
             engine_limits: args.point.engine_limits == OnOff::On,
             keys: args.parameters.clone(),
+        };
+        if args.of == Of::Poles {
+            let s = PoleSensitivityRequest { trim: request }.run(&d)?;
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&s)?);
+            } else if args.csv {
+                print!("{}", ahv::study::sensitivity::poles::to_csv(&s));
+            } else {
+                print!("{}", pole_table(&s));
+            }
+            return Ok(());
         }
-        .run(&d)?;
+        let s = request.run(&d)?;
         if args.json {
             println!("{}", serde_json::to_string_pretty(&s)?);
         } else if args.csv {
@@ -178,6 +192,63 @@ fn trim_table(s: &TrimSensitivity) -> String {
                     let _ = write!(out, " {:>13}", cell(v));
                 }
                 out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+fn pole_table(s: &PoleSensitivity) -> String {
+    let t = &s.trim;
+    let mut out = format!(
+        "trim at Mach {} and {} m{}: α = {:.4}°, δe = {:.4}°, δT = {:.4}, L/D = {:.4}\npoles:",
+        t.mach,
+        t.altitude_m,
+        if t.viscous { ", viscous" } else { ", inviscid" },
+        t.alpha.to_degrees(),
+        t.elevator.to_degrees(),
+        t.fer,
+        t.lift_to_drag
+    );
+    for p in &s.poles {
+        let _ = write!(out, " {:.5}{:+.5}i ({})", p.re, p.im, p.kind);
+    }
+    out += "\nzeros of δe → γ:";
+    for z in &s.zeros {
+        let _ = write!(out, " {:.5}{:+.5}i", z.re, z.im);
+    }
+    let (sp, zero) = (s.unstable_short_period(), s.right_half_plane_zero());
+    let value = |i: Option<usize>, of: &[f64]| i.map(|i| of[i]);
+    let pole_re: Vec<f64> = s.poles.iter().map(|p| p.re).collect();
+    let zero_re: Vec<f64> = s.zeros.iter().map(|z| z.re).collect();
+    let (p0, z0) = (value(sp, &pole_re), value(zero, &zero_re));
+    if let (Some(p0), Some(z0)) = (p0, z0) {
+        let _ = write!(out, "\nRHP zero / unstable pole = {:.4}", z0 / p0);
+    }
+    out += "\nderivatives per unit of each parameter as the vehicle file writes it (1/s per unit); \
+            the JSON and CSV give every pole and zero\n";
+    let _ = writeln!(
+        out,
+        "{:<30} {:>5} {:>11} {:>13} {:>13} {:>13}",
+        "parameter", "unit", "value", "d(pole sp+)", "d(RHP zero)", "d(ratio)"
+    );
+    for r in &s.parameters {
+        let _ = write!(out, "{:<30} {:>5} {:>11.5}", r.key, r.unit, r.value);
+        match (&r.unavailable, &r.poles, &r.zeros) {
+            (None, Some(dp), Some(dz)) => {
+                let dp0 = sp.map(|i| dp[i].dre);
+                let dz0 = zero.map(|i| dz[i].dre);
+                let ratio = match (p0, z0, dp0, dz0) {
+                    (Some(p), Some(z), Some(dp), Some(dz)) => Some((dz * p - z * dp) / (p * p)),
+                    _ => None,
+                };
+                for v in [dp0, dz0, ratio] {
+                    let _ = write!(out, " {:>13}", cell(v));
+                }
+                out.push('\n');
+            }
+            (why, ..) => {
+                let _ = writeln!(out, "  {}", why.as_deref().unwrap_or("not provided"));
             }
         }
     }

@@ -70,6 +70,16 @@ class Vehicle:
         engine_limits: bool = True,
         parameters: Sequence[str] | None = None,
     ) -> Any: ...
+    def pole_sensitivity(
+        self,
+        mach: float = 8.0,
+        altitude: float = 25000.0,
+        modes: int = 1,
+        viscous: bool = True,
+        structure_temperature: float = 310.15,
+        engine_limits: bool = True,
+        parameters: Sequence[str] | None = None,
+    ) -> Any: ...
     def structure(self, temperature: float = 310.15, modes: int = 4) -> dict[str, Any]: ...
     def trim_map(
         self,

@@ -223,3 +223,44 @@ def trim_sensitivity(result: dict[str, Any]):
         name="trim_sensitivity",
         attrs=attrs,
     )
+
+
+def pole_sensitivity(result: dict[str, Any]):
+    """`ahv sensitivity --geometry --of poles --json` as a complex xarray.DataArray over
+    (parameter, root): d(Re) + i d(Im) (1/s per unit of the parameter) of every pole, then
+    every δe → γ zero, NaN where not given (the reason in `attrs["unavailable"]`); the roots'
+    values in the coordinate `root_value`, the trim and its derivatives in `attrs["trim"]`."""
+    import xarray as xr
+
+    rows = result["parameters"]
+    poles, zeros = result["poles"], result["zeros"]
+    labels = [f"pole{i} {p['kind']}" for i, p in enumerate(poles)]
+    labels += [f"zero{i}" for i in range(len(zeros))]
+    width = len(labels)
+
+    def values(r: dict[str, Any]) -> list[complex]:
+        if r["dpoles"] is None:
+            return [complex(np.nan, np.nan)] * width
+        return [complex(d["dre"], d["dim"]) for d in r["dpoles"] + r["dzeros"]]
+
+    data = np.array([values(r) for r in rows], dtype=complex).reshape(len(rows), width)
+    attrs = {"trim": result["trim"]}
+    attrs["unavailable"] = {r["key"]: r["unavailable"] for r in rows if r.get("unavailable")}
+    return xr.DataArray(
+        data,
+        dims=("parameter", "root"),
+        coords={
+            "parameter": [r["key"] for r in rows],
+            "root": labels,
+            "root_kind": ("root", ["pole"] * len(poles) + ["zero"] * len(zeros)),
+            "root_value": (
+                "root",
+                [complex(p["re"], p["im"]) for p in poles]
+                + [complex(z["re"], z["im"]) for z in zeros],
+            ),
+            "unit": ("parameter", [r["unit"] for r in rows]),
+            "value": ("parameter", [r["value"] for r in rows]),
+        },
+        name="pole_sensitivity",
+        attrs=attrs,
+    )

@@ -104,7 +104,21 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn zeros(z: &[Complex<f64>]) -> Vec<Zero> {
+/// The named poles of `modes`.
+pub(crate) fn poles(modes: &[crate::linear::Mode]) -> Vec<Pole> {
+    modes
+        .iter()
+        .map(|m| Pole {
+            re: m.eigenvalue.re,
+            im: m.eigenvalue.im,
+            frequency_rad_s: m.frequency,
+            damping: m.damping,
+            kind: m.kind.name(),
+        })
+        .collect()
+}
+
+pub(crate) fn zeros(z: &[Complex<f64>]) -> Vec<Zero> {
     z.iter()
         .map(|z| Zero {
             re: z.re,
@@ -135,17 +149,7 @@ impl LinearResult {
             b: rows(&ss.b),
             c: rows(&ss.c),
             d: rows(&ss.d),
-            poles: a
-                .modes
-                .iter()
-                .map(|m| Pole {
-                    re: m.eigenvalue.re,
-                    im: m.eigenvalue.im,
-                    frequency_rad_s: m.frequency,
-                    damping: m.damping,
-                    kind: m.kind.name(),
-                })
-                .collect(),
+            poles: poles(&a.modes),
             zeros: Zeros {
                 elevator_to_gamma: zeros(&a.elevator_to_flight_path),
                 fer_to_speed: zeros(&a.fer_to_speed),

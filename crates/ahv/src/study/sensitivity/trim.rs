@@ -138,6 +138,28 @@ impl TrimSensitivityRequest {
     /// masses: the modes' shape derivatives are not built); a structural temperature outside
     /// [1, 10⁴] K.
     pub fn run(&self, d: &Description) -> Result<TrimSensitivity> {
+        self.solve(d).map(|(s, _, _)| s)
+    }
+
+    /// The coupled vehicle of this request's physics.
+    pub(crate) fn vehicle(&self, d: &Description) -> Result<Vehicle> {
+        let options = Options::default()
+            .with_modes(self.modes)
+            .with_viscous(self.viscous)
+            .with_structure_temperature(self.structure_temperature);
+        let vehicle = Vehicle::new(d, options)?;
+        Ok(if self.engine_limits {
+            vehicle
+        } else {
+            vehicle.without_engine_limits()
+        })
+    }
+
+    /// [`TrimSensitivityRequest::run`], with the vehicle and its trim.
+    pub(crate) fn solve(
+        &self,
+        d: &Description,
+    ) -> Result<(TrimSensitivity, Vehicle, crate::trim::Trim)> {
         check(
             "structural temperature (K)",
             self.structure_temperature,
@@ -150,14 +172,7 @@ impl TrimSensitivityRequest {
             });
         }
         let keys = resolve(&self.keys)?;
-        let options = Options::default()
-            .with_modes(self.modes)
-            .with_viscous(self.viscous)
-            .with_structure_temperature(self.structure_temperature);
-        let mut vehicle = Vehicle::new(d, options)?;
-        if !self.engine_limits {
-            vehicle = vehicle.without_engine_limits();
-        }
+        let vehicle = self.vehicle(d)?;
         let t = crate::trim::trim(&vehicle, self.mach, self.altitude)?;
         let x = t.state.clone();
         let u = [t.elevator, t.fer];
@@ -254,7 +269,7 @@ impl TrimSensitivityRequest {
             };
             out.push(row);
         }
-        Ok(TrimSensitivity {
+        let s = TrimSensitivity {
             mach: t.mach,
             altitude_m: t.altitude,
             viscous: self.viscous,
@@ -264,7 +279,8 @@ impl TrimSensitivityRequest {
             eta: t.eta.clone(),
             lift_to_drag: base.lift / base.drag,
             parameters: out,
-        })
+        };
+        Ok((s, vehicle, t))
     }
 }
 
