@@ -24,6 +24,7 @@ use crate::mass::Distribution;
 use crate::parameters::{Directions, PARAMETERS, Parameter, parts};
 use crate::thermal::{Freestream, ThermalModel};
 
+pub mod design;
 pub mod poles;
 pub mod trim;
 
