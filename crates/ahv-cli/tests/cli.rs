@@ -1554,3 +1554,64 @@ fn trim_sensitivity_gives_the_trim_and_its_derivatives() {
     let err = refused(ahv().args(["sensitivity", "--geometry", "--model", "paper"]));
     assert!(err.contains("--model"), "{err}");
 }
+
+#[test]
+fn pole_sensitivity_and_the_design_step_run_from_the_command_line() {
+    let out = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "poles",
+        "--viscous",
+        "off",
+        "--parameters",
+        "wing.C_W,mass.taper",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let (poles, zeros) = (
+        v["poles"].as_array().unwrap(),
+        v["zeros"].as_array().unwrap(),
+    );
+    let rows = v["parameters"].as_array().unwrap();
+    assert_eq!(rows[0]["dpoles"].as_array().unwrap().len(), poles.len());
+    assert_eq!(rows[0]["dzeros"].as_array().unwrap().len(), zeros.len());
+    assert!(rows[1]["dpoles"].is_null() && rows[1]["unavailable"].is_string());
+    let csv = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "poles",
+        "--viscous",
+        "off",
+        "--parameters",
+        "body.L",
+        "--csv",
+    ]);
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(head.len(), 3 + 2 * (poles.len() + zeros.len()) + 1, "{csv}");
+    let out = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "design",
+        "--viscous",
+        "off",
+        "--parameters",
+        "body.H,wing.C_W",
+        "--json",
+    ]);
+    let s: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(s["moves"].as_array().unwrap().len(), 2);
+    assert!(s["after"]["lift_to_drag"].as_f64() > s["before"]["lift_to_drag"].as_f64());
+    for bad in [
+        vec!["--step", "0.5"],
+        vec!["--min-ratio", "0.5"],
+        vec!["--min-ratio", "50"],
+        vec!["--csv"],
+    ] {
+        let mut args = vec!["sensitivity", "--geometry", "--of", "design"];
+        args.extend(bad);
+        refused(ahv().args(&args));
+    }
+}

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use ahv::study::sensitivity::design::{DesignStep, DesignStepRequest};
 use ahv::study::sensitivity::poles::{PoleSensitivity, PoleSensitivityRequest};
 use ahv::study::sensitivity::trim::{TrimSensitivity, TrimSensitivityRequest};
 use ahv::study::sensitivity::{GeometricSensitivity, GeometricSensitivityRequest};
@@ -21,6 +22,9 @@ pub enum Of {
     Trim,
     /// The design-point poles and δe → γ zeros, the trim following
     Poles,
+    /// One gradient step of the free shape parameters raising trimmed L/D with the
+    /// RHP-zero-to-unstable-pole ratio held at --min-ratio (--parameters: the free ones)
+    Design,
 }
 
 /// Runs `ahv sensitivity --geometry`.
@@ -35,8 +39,8 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
     if args.of != Of::Coefficients {
         if args.alpha.is_some() || args.elevator.is_some() || args.fer.is_some() {
             return Err(crate::bad_input(anyhow::anyhow!(
-                "--of trim and --of poles differentiate at the trim itself: --alpha, --elevator \
-                 and --fer do not apply"
+                "--of trim, poles and design differentiate at the trim itself: --alpha, \
+                 --elevator and --fer do not apply"
             )));
         }
         let request = TrimSensitivityRequest {
@@ -48,6 +52,25 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
             engine_limits: args.point.engine_limits == OnOff::On,
             keys: args.parameters.clone(),
         };
+        if args.of == Of::Design {
+            if args.csv {
+                return Err(crate::bad_input(anyhow::anyhow!(
+                    "--of design prints a table or --json, not --csv"
+                )));
+            }
+            let s = DesignStepRequest {
+                sensitivity: PoleSensitivityRequest { trim: request },
+                step: args.step,
+                min_ratio: args.min_ratio,
+            }
+            .run(&d)?;
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&s)?);
+            } else {
+                print!("{}", design_table(&s));
+            }
+            return Ok(());
+        }
         if args.of == Of::Poles {
             let s = PoleSensitivityRequest { trim: request }.run(&d)?;
             if args.json {
@@ -251,6 +274,53 @@ fn pole_table(s: &PoleSensitivity) -> String {
                 let _ = writeln!(out, "  {}", why.as_deref().unwrap_or("not provided"));
             }
         }
+    }
+    out
+}
+
+fn design_table(s: &DesignStep) -> String {
+    let mut out = format!(
+        "one design step: the largest change {:.1} % of a parameter, the RHP zero held at ≥ {} × the \
+         unstable pole{}\n{:<10} {:>10} {:>14} {:>14} {:>8}\n",
+        100.0 * s.step,
+        s.min_ratio,
+        if s.projected {
+            " (gradient projected to hold the ratio)"
+        } else {
+            ""
+        },
+        "",
+        "L/D",
+        "pole (1/s)",
+        "zero (1/s)",
+        "ratio"
+    );
+    for (name, p) in [
+        ("before", &s.before),
+        ("predicted", &s.predicted),
+        ("after", &s.after),
+    ] {
+        let _ = writeln!(
+            out,
+            "{name:<10} {:>10.5} {:>14.6} {:>14.6} {:>8.4}",
+            p.lift_to_drag, p.unstable_pole_per_s, p.rhp_zero_per_s, p.ratio
+        );
+    }
+    let _ = writeln!(
+        out,
+        "{:<30} {:>5} {:>13} {:>13} {:>9}",
+        "parameter", "unit", "from", "to", "change"
+    );
+    for m in &s.moves {
+        let _ = writeln!(
+            out,
+            "{:<30} {:>5} {:>13.6} {:>13.6} {:>8.3}%",
+            m.key,
+            m.unit,
+            m.from,
+            m.to,
+            100.0 * (m.to - m.from) / m.from.abs().max(1e-2)
+        );
     }
     out
 }

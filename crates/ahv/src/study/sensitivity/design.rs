@@ -56,9 +56,10 @@ pub const FREE: &[&str] = &[
 pub struct DesignStepRequest {
     /// The condition, the physics and the free parameters.
     pub sensitivity: PoleSensitivityRequest,
-    /// The largest relative change of any one parameter, in (0, 0.2].
+    /// The largest relative change of any one parameter, in [10⁻⁶, 0.2].
     pub step: f64,
-    /// The least ratio of the right-half-plane zero to the unstable pole, ≥ 1.
+    /// The least ratio of the right-half-plane zero to the unstable pole, from 1 to the
+    /// vehicle's own.
     pub min_ratio: f64,
 }
 
@@ -98,7 +99,7 @@ pub struct DesignStep {
     pub min_ratio: f64,
     /// Whether the gradient was projected to hold the ratio.
     pub projected: bool,
-    /// Every free parameter's move, in request order.
+    /// Every free parameter's move (those with derivatives), in request order.
     pub moves: Vec<Move>,
     /// The vehicle as it was.
     pub before: DesignPoint,
@@ -184,40 +185,53 @@ impl DesignStepRequest {
     /// As [`PoleSensitivityRequest::run`] and [`DesignStepRequest::run_from`].
     pub fn run(&self, d: &Description) -> Result<DesignStep> {
         let mut request = self.sensitivity.clone();
-        if request.trim.keys.is_empty() {
-            request.trim.keys = FREE.iter().map(|k| k.to_string()).collect();
-        }
+        request.trim.keys = self.free().iter().map(|k| k.to_string()).collect();
         self.run_from(d, &request.run(d)?)
     }
 
-    /// The step from pole sensitivities `s` already computed for `d` (with this request's
-    /// physics), every parameter of `s` free but those without derivatives.
+    /// The free parameters: the request's keys, or [`FREE`].
+    fn free(&self) -> Vec<&str> {
+        match self.sensitivity.trim.keys.as_slice() {
+            [] => FREE.to_vec(),
+            keys => keys.iter().map(String::as_str).collect(),
+        }
+    }
+
+    /// The step from pole sensitivities `s` already computed for `d` with this request's
+    /// physics (over these or more parameters): the free parameters of `s` with derivatives
+    /// move, the rest stay.
     ///
     /// # Errors
-    /// A step outside (0, 0.2] or a ratio below 1; [`Error::Unsupported`] for a vehicle with no
-    /// unstable short-period pole or no real RHP zero, or already below the ratio; the moved
-    /// vehicle's errors (an invalid description, no trim).
+    /// A step outside [10⁻⁶, 0.2], a least ratio below 1 or above the vehicle's own;
+    /// [`Error::Unsupported`] for a vehicle with no unstable short-period pole or no real RHP
+    /// zero; the moved vehicle's errors (an invalid description, no trim).
     pub fn run_from(&self, d: &Description, s: &PoleSensitivity) -> Result<DesignStep> {
         check(
             "design step (largest relative change)",
             self.step,
             Limit::Within(1e-6, 0.2),
         )?;
-        check(
-            "least zero-to-pole ratio",
-            self.min_ratio,
-            Limit::Within(1.0, 1e3),
-        )?;
         let (before, sp, zi) = point(s)?;
-        if before.ratio < self.min_ratio {
-            return Err(Error::Unsupported {
-                what: "a design step from a vehicle already below the least zero-to-pole ratio",
-            });
-        }
+        check(
+            "least zero-to-pole ratio (at most the vehicle's own)",
+            self.min_ratio,
+            Limit::Within(1.0, before.ratio.clamp(1.0, 1e3)),
+        )?;
         // Scaled gradients of L/D and of the ratio, over the parameters with derivatives.
+        let keys = self.free();
+        for k in &keys {
+            if !s.parameters.iter().any(|r| r.key == *k) {
+                Parameter::lookup(k)?;
+                return Err(Error::Unsupported {
+                    what: "a design step over a parameter its sensitivities were not computed for",
+                });
+            }
+        }
         let free: Vec<usize> = (0..s.parameters.len())
             .filter(|&i| {
-                s.parameters[i].poles.is_some() && s.trim.parameters[i].lift_to_drag.is_some()
+                keys.contains(&s.parameters[i].key)
+                    && s.parameters[i].poles.is_some()
+                    && s.trim.parameters[i].lift_to_drag.is_some()
             })
             .collect();
         let scale = |i: usize| s.parameters[i].value.abs().max(1e-2);
@@ -236,17 +250,16 @@ impl DesignStepRequest {
             })
             .collect();
         let (dq, projected) = direction(&g, &c, before.ratio, self.min_ratio, self.step)?;
-        let moves: Vec<Move> = s
-            .parameters
+        let moves: Vec<Move> = free
             .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let change = free.iter().position(|&f| f == i).map_or(0.0, |k| dq[k]);
+            .zip(&dq)
+            .map(|(&i, q)| {
+                let r = &s.parameters[i];
                 Move {
                     key: r.key,
                     unit: r.unit,
                     from: r.value,
-                    to: r.value + change * scale(i),
+                    to: r.value + q * scale(i),
                 }
             })
             .collect();
@@ -296,11 +309,13 @@ impl DesignStepRequest {
             .ok_or(Error::Unsupported {
                 what: "a moved vehicle without an unstable short-period pole",
             })?;
+        // The largest real RHP zero, as [`PoleSensitivity::right_half_plane_zero`].
         let zero = a
             .elevator_to_flight_path
             .iter()
-            .find(|z| z.re > 0.0 && z.im == 0.0)
+            .filter(|z| z.re > 0.0 && z.im == 0.0)
             .map(|z| z.re)
+            .reduce(f64::max)
             .ok_or(Error::Unsupported {
                 what: "a moved vehicle without a real RHP zero of δe → γ",
             })?;

@@ -115,11 +115,14 @@ impl PoleSensitivity {
             .position(|p| p.kind == "short period" && p.im == 0.0 && p.re > 0.0)
     }
 
-    /// The index of the smallest real right-half-plane zero of δe → γ, if there is one.
+    /// The index of the elevator's non-minimum-phase zero of δe → γ — the real
+    /// right-half-plane zero of largest magnitude — if there is one. (A slow real zero near
+    /// the origin, from the phugoid and altitude coupling, can be in the right half plane too;
+    /// it does not limit the pitch loop.)
     pub fn right_half_plane_zero(&self) -> Option<usize> {
-        self.zeros
-            .iter()
-            .position(|z| z.right_half_plane && z.im == 0.0)
+        (0..self.zeros.len())
+            .filter(|&i| self.zeros[i].right_half_plane && self.zeros[i].im == 0.0)
+            .max_by(|&a, &b| self.zeros[a].re.total_cmp(&self.zeros[b].re))
     }
 }
 
