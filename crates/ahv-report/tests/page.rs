@@ -184,6 +184,30 @@ fn every_number_on_the_page_is_its_typed_result() {
     assert_eq!(rows[1][1], machs.join(", "));
     assert_eq!(cells(&dom, "timing").len(), r.stages.len());
 
+    // Sensitivities: the ten largest effects per quantity in order, the design step's points
+    // and moves as the results give them.
+    let (s, step) = res.sensitivity.as_ref().unwrap();
+    let rows = cells(&dom, "influence");
+    assert_eq!(rows.len(), 10);
+    let effects = ahv_report::report::page::influence(s);
+    for q in 0..3 {
+        let top = ahv_report::report::page::top_ten(&effects, q);
+        for (row, (key, e)) in rows.iter().zip(&top) {
+            assert_eq!(row[1 + 2 * q], *key);
+            assert_eq!(row[2 + 2 * q], num(*e, 4));
+        }
+        // Largest first.
+        assert!(top.windows(2).all(|w| w[0].1.abs() >= w[1].1.abs()));
+    }
+    let rows = cells(&dom, "design-step");
+    assert_eq!(rows.len(), 3);
+    for (row, d) in rows.iter().zip([&step.before, &step.predicted, &step.after]) {
+        assert_eq!(row[0], num(d.lift_to_drag, 4));
+        assert_eq!(row[3], num(d.ratio, 4));
+    }
+    assert!(step.after.lift_to_drag > step.before.lift_to_drag && step.after.ratio >= 2.5);
+    assert_eq!(cells(&dom, "design-moves").len(), step.moves.len());
+
     // Flight control: the margins, closed-loop poles and steps are the results' values.
     let c = res.control.as_ref().unwrap();
     let rows = cells(&dom, "control-margins");

@@ -26,6 +26,9 @@ use ahv::study::engine::{EnginePoint, EngineRequest, ThrustLine};
 use ahv::study::geometry::Summary;
 use ahv::study::linear::{LinearRequest, LinearResult, PoleZero, PoleZeroRequest, Swept};
 use ahv::study::open_loop::{OpenLoop, OpenLoopRequest};
+use ahv::study::sensitivity::design::{DesignStep, DesignStepRequest};
+use ahv::study::sensitivity::poles::{PoleSensitivity, PoleSensitivityRequest};
+use ahv::study::sensitivity::trim::TrimSensitivityRequest;
 use ahv::study::structure::{Modes, ModesRequest};
 use ahv::study::trim::{TrimMap, TrimMapRequest};
 use ahv::study::validation::{Comparison, VehicleComparison, VehicleLawsRequest};
@@ -67,6 +70,9 @@ pub struct Plan {
     pub fig16: PoleZeroRequest,
     /// Table 5: the first mode at 2 Hz.
     pub table5: LinearRequest,
+    /// Geometric sensitivities at the design point (every parameter) and one design step
+    /// of the free shape parameters.
+    pub sensitivity: DesignStepRequest,
     /// Flight control: the design at the design point and a speed step flown.
     pub control: FlyRequest,
     /// The same design flying an altitude step.
@@ -131,6 +137,21 @@ impl Plan {
         };
         let mut fig15_physics = physics.clone();
         fig15_physics.engine_limits = false;
+        let sensitivity = DesignStepRequest {
+            sensitivity: PoleSensitivityRequest {
+                trim: TrimSensitivityRequest {
+                    mach: open_loop.mach,
+                    altitude: open_loop.altitude,
+                    modes: physics.options.modes,
+                    viscous: physics.options.viscous,
+                    structure_temperature: physics.options.structure_temperature,
+                    engine_limits: physics.engine_limits,
+                    keys: vec![],
+                },
+            },
+            step: 0.02,
+            min_ratio: 2.5,
+        };
         Plan {
             drag: AeroSweepRequest {
                 machs: vec![8.0],
@@ -203,6 +224,7 @@ impl Plan {
                 altitude: 25_000.0,
                 physics,
             },
+            sensitivity,
             open_loop,
             table5,
             control: control.clone(),
@@ -278,6 +300,7 @@ pub struct Results {
     pub fig15: Option<PoleZero>,
     pub fig16: Option<PoleZero>,
     pub table5: Option<LinearResult>,
+    pub sensitivity: Option<(PoleSensitivity, DesignStep)>,
     pub control: Option<FlyResult>,
     pub climb: Option<FlyResult>,
     pub schedule: Option<ScheduleResult>,
@@ -398,7 +421,7 @@ fn text<T, E: std::fmt::Display>(r: Result<T, E>) -> Result<T, String> {
 }
 
 /// How many stages [`Plan::run`] runs (for a progress bar).
-pub const STAGES: u64 = 20;
+pub const STAGES: u64 = 21;
 
 impl Plan {
     /// Runs every stage on vehicle `d` (its file `vehicle`, whose TOML is `toml`, or the
@@ -685,6 +708,35 @@ impl Plan {
                 let l = text(self.table5.run(r.d))?;
                 r.json("data/table5_sensitivity.json", &l.sensitivity())?;
                 r.results.table5 = Some(l);
+                Ok(())
+            },
+        );
+        r.stage(
+            "sensitivity",
+            "Geometric sensitivities and a design step",
+            format!(
+                "{} --json; {} --json",
+                self.sensitivity
+                    .sensitivity
+                    .trim
+                    .command_line("poles", &[], v),
+                self.sensitivity.command_line(v)
+            ),
+            |r| {
+                // Every parameter for the table; the step moves the free ones among them.
+                let s = text(self.sensitivity.sensitivity.run(r.d))?;
+                let step = text(self.sensitivity.run_from(r.d, &s))?;
+                r.json("data/sensitivity/poles.json", &s)?;
+                r.file(
+                    "data/sensitivity/poles.csv",
+                    ahv::study::sensitivity::poles::to_csv(&s),
+                );
+                r.file(
+                    "data/sensitivity/trim.csv",
+                    ahv::study::sensitivity::trim::to_csv(&s.trim),
+                );
+                r.json("data/sensitivity/design.json", &step)?;
+                r.results.sensitivity = Some((s, step));
                 Ok(())
             },
         );

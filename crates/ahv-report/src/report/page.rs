@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use ahv::study::Physics;
 use ahv::study::linear::LinearResult;
+use ahv::study::sensitivity::poles::PoleSensitivity;
 
 use super::html::{esc, figure, missing, num, opt, table};
 use super::{Results, Stage};
@@ -24,6 +25,7 @@ const TOC: &str = "<nav id=\"contents\"><b>Contents</b><ol>\
 <li><a href=\"#database\">Coefficient database and fitted model</a></li>\
 <li><a href=\"#trim\">Engine envelope and cruise trim</a></li>\
 <li><a href=\"#dynamics\">Dynamic analysis</a></li>\
+<li><a href=\"#sensitivity\">Geometric sensitivities and a design step</a></li>\
 <li><a href=\"#open-loop\">Open loop: transfer functions, frequency and time responses</a></li>\
 <li><a href=\"#control\">Flight control: LQR, margins, closed loop, schedule, robustness</a></li>\
 <li><a href=\"#timing-section\">Timing</a></li></ol></nav>";
@@ -327,6 +329,7 @@ pub fn page(
     database_section(&mut p);
     trim_section(&mut p, &full);
     dynamics_section(&mut p, &full);
+    sensitivity_section(&mut p);
     open_loop_section(&mut p, &full);
     control_section(&mut p, &full);
     timing_section(&mut p);
@@ -717,6 +720,154 @@ fn dynamics_section(p: &mut Page<'_>, physics: &str) {
         p.results.table5.as_ref(),
     );
     p.push(&t5);
+}
+
+/// The change of each parameter's quantities for a change of 1 % of `max(|p|, 0.01)`:
+/// L/D, the unstable short-period pole and the RHP zero, `None` where not given.
+pub fn influence(s: &PoleSensitivity) -> Vec<(&'static str, [Option<f64>; 3])> {
+    let (sp, z) = (s.unstable_short_period(), s.right_half_plane_zero());
+    s.parameters
+        .iter()
+        .zip(&s.trim.parameters)
+        .map(|(r, t)| {
+            let one = 0.01 * r.value.abs().max(1e-2);
+            let pole = sp.and_then(|i| r.poles.as_ref().map(|d| d[i].dre));
+            let zero = z.and_then(|i| r.zeros.as_ref().map(|d| d[i].dre));
+            (
+                r.key,
+                [t.lift_to_drag, pole, zero].map(|v| v.map(|v| v * one)),
+            )
+        })
+        .collect()
+}
+
+/// The ten parameters of largest |effect| on quantity `q` of [`influence`], largest first.
+pub fn top_ten(rows: &[(&'static str, [Option<f64>; 3])], q: usize) -> Vec<(&'static str, f64)> {
+    let mut v: Vec<(&'static str, f64)> = rows
+        .iter()
+        .filter_map(|(k, e)| e[q].map(|e| (*k, e)))
+        .collect();
+    v.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()).then(a.0.cmp(b.0)));
+    v.truncate(10);
+    v
+}
+
+fn sensitivity_section(p: &mut Page<'_>) {
+    p.push("<h2 id=\"sensitivity\">Geometric sensitivities and a design step</h2>");
+    let Some((s, step)) = &p.results.sensitivity else {
+        p.push(&missing("influence", "the geometric sensitivities"));
+        return;
+    };
+    let t = &s.trim;
+    let intro = format!(
+        "<p>Exact derivatives with respect to every parameter of the vehicle file at the Mach {} / {} m trim \
+         (docs/sensitivity.md): the trim by the implicit-function theorem, the poles from their eigenvectors, \
+         the δe → γ zeros from the Rosenbrock null vectors. Command: <code>{}</code></p>",
+        num(t.mach, 1),
+        num(t.altitude_m, 0),
+        esc(&p.command("sensitivity"))
+    );
+    p.push(&intro);
+    let rows = influence(s);
+    let tops: Vec<Vec<(&str, f64)>> = (0..3).map(|q| top_ten(&rows, q)).collect();
+    let n = tops.iter().map(Vec::len).max().unwrap_or(0);
+    let cell = |q: usize, i: usize| -> [String; 2] {
+        tops[q].get(i).map_or_else(
+            || ["–".into(), "–".into()],
+            |(k, e)| [format!("<code>{}</code>", esc(k)), num(*e, 4)],
+        )
+    };
+    let table_rows: Vec<Vec<String>> = (0..n)
+        .map(|i| {
+            let mut row = vec![(i + 1).to_string()];
+            for q in 0..3 {
+                row.extend(cell(q, i));
+            }
+            row
+        })
+        .collect();
+    let (sp, z) = (s.unstable_short_period(), s.right_half_plane_zero());
+    let caption = format!(
+        "The ten most influential parameters: the change for +1 % of each (of 0.01 where it is 0) — \
+         trimmed L/D {}, the unstable short-period pole {} 1/s, the δe → γ RHP zero {} 1/s",
+        num(t.lift_to_drag, 4),
+        opt(sp.map(|i| s.poles[i].re), 4),
+        opt(z.map(|i| s.zeros[i].re), 4)
+    );
+    let tt = table(
+        "influence",
+        &caption,
+        &[
+            "rank",
+            "parameter",
+            "Δ(L/D)",
+            "parameter",
+            "Δ pole (1/s)",
+            "parameter",
+            "Δ zero (1/s)",
+        ],
+        &table_rows,
+    );
+    p.push(&tt);
+    let points: Vec<Vec<String>> = [
+        ("before", &step.before),
+        ("first-order prediction", &step.predicted),
+        ("after: moved, trimmed and analysed again", &step.after),
+    ]
+    .iter()
+    .map(|(name, d)| {
+        vec![
+            num(d.lift_to_drag, 4),
+            num(d.unstable_pole_per_s, 4),
+            num(d.rhp_zero_per_s, 4),
+            num(d.ratio, 4),
+            esc(name),
+        ]
+    })
+    .collect();
+    let caption = format!(
+        "One gradient step of the free shape parameters (the largest change {} %) raising trimmed L/D, \
+         the RHP zero held at ≥ {} × the unstable pole{}",
+        num(100.0 * step.step, 1),
+        num(step.min_ratio, 1),
+        if step.projected {
+            " (the gradient projected to hold it)"
+        } else {
+            " (not binding: the step raises the ratio too)"
+        }
+    );
+    let ts = table(
+        "design-step",
+        &caption,
+        &[
+            "L/D",
+            "pole (1/s)",
+            "RHP zero (1/s)",
+            "zero / pole",
+            "design",
+        ],
+        &points,
+    );
+    p.push(&ts);
+    let moves: Vec<Vec<String>> = step
+        .moves
+        .iter()
+        .map(|m| {
+            vec![
+                num(m.from, 5),
+                num(m.to, 5),
+                num(100.0 * (m.to - m.from) / m.from.abs().max(1e-2), 3),
+                format!("<code>{}</code> ({})", esc(m.key), esc(m.unit)),
+            ]
+        })
+        .collect();
+    let tm = table(
+        "design-moves",
+        "The step's moves",
+        &["from", "to", "change (%)", "parameter"],
+        &moves,
+    );
+    p.push(&tm);
 }
 
 fn timing_section(p: &mut Page<'_>) {

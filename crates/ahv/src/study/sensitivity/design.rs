@@ -179,6 +179,20 @@ fn point(s: &PoleSensitivity) -> Result<(DesignPoint, usize, usize)> {
 }
 
 impl DesignStepRequest {
+    /// The equivalent `ahv sensitivity --geometry --of design` command.
+    pub fn command_line(&self, vehicle: Option<&str>) -> String {
+        self.sensitivity.trim.command_line(
+            "design",
+            &[
+                "--step".into(),
+                self.step.to_string(),
+                "--min-ratio".into(),
+                self.min_ratio.to_string(),
+            ],
+            vehicle,
+        )
+    }
+
     /// The pole sensitivities, then the step from them.
     ///
     /// # Errors

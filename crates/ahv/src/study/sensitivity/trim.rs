@@ -141,6 +141,35 @@ impl TrimSensitivityRequest {
         self.solve(d).map(|(s, _, _)| s)
     }
 
+    /// The equivalent `ahv sensitivity --geometry --of <of>` command (`trim`, `poles`,
+    /// `design`); `extra` words after the physics.
+    pub fn command_line(&self, of: &str, extra: &[String], vehicle: Option<&str>) -> String {
+        let on = |b: bool| if b { "on" } else { "off" }.to_string();
+        let mut w: Vec<String> = vec![
+            "sensitivity".into(),
+            "--geometry".into(),
+            "--of".into(),
+            of.into(),
+            "--mach".into(),
+            self.mach.to_string(),
+            "--altitude".into(),
+            self.altitude.to_string(),
+            "--modes".into(),
+            self.modes.to_string(),
+            "--viscous".into(),
+            on(self.viscous),
+            "--structure-temperature".into(),
+            self.structure_temperature.to_string(),
+            "--engine-limits".into(),
+            on(self.engine_limits),
+        ];
+        if !self.keys.is_empty() {
+            w.extend(["--parameters".into(), self.keys.join(",")]);
+        }
+        w.extend(extra.iter().cloned());
+        crate::study::command(w, vehicle)
+    }
+
     /// The coupled vehicle of this request's physics.
     pub(crate) fn vehicle(&self, d: &Description) -> Result<Vehicle> {
         let options = Options::default()
