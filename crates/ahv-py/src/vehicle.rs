@@ -642,6 +642,55 @@ impl Vehicle {
             .call1((value,))
     }
 
+    /// One gradient step of the free shape parameters (`parameters`, default the 21 of
+    /// `ahv::study::sensitivity::design::FREE`) raising trimmed L/D with the δe → γ RHP zero
+    /// held at ≥ `min_ratio` × the unstable short-period pole, the largest relative change
+    /// `step` (`ahv sensitivity --geometry --of design --json`): a dict of `moves`, `before`,
+    /// `predicted` and `after` (the moved vehicle trimmed and analysed again), and `vehicle`,
+    /// the moved vehicle.
+    #[pyo3(signature = (mach=8.0, altitude=25000.0, step=0.02, min_ratio=2.5, modes=1, viscous=true, structure_temperature=310.15, engine_limits=true, parameters=None))]
+    #[allow(clippy::too_many_arguments)] // the Python keyword arguments
+    fn design_step<'py>(
+        &self,
+        py: Python<'py>,
+        mach: f64,
+        altitude: f64,
+        step: f64,
+        min_ratio: f64,
+        modes: i64,
+        viscous: bool,
+        structure_temperature: f64,
+        engine_limits: bool,
+        parameters: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = ahv::study::sensitivity::design::DesignStepRequest {
+            sensitivity: ahv::study::sensitivity::poles::PoleSensitivityRequest {
+                trim: ahv::study::sensitivity::trim::TrimSensitivityRequest {
+                    mach,
+                    altitude,
+                    modes: count("modes", modes, 1, 20)?,
+                    viscous,
+                    structure_temperature,
+                    engine_limits,
+                    keys: parameters.unwrap_or_default(),
+                },
+            },
+            step,
+            min_ratio,
+        };
+        let d = &self.description;
+        let (s, moved) = py
+            .detach(|| -> ahv::Result<_> {
+                let s = r.run(d)?;
+                let moved = s.apply(d)?.to_toml();
+                Ok((s, moved))
+            })
+            .py()?;
+        let value = py.import("json")?.call_method1("loads", (json(&s)?,))?;
+        value.set_item("vehicle", Vehicle::parse(&moved)?)?;
+        Ok(value)
+    }
+
     /// The beam's modes at a structural temperature (K) (`ahv structure --json`).
     #[pyo3(signature = (temperature=310.15, modes=4))]
     fn structure<'py>(

@@ -183,3 +183,14 @@ def test_pole_sensitivity_is_a_complex_labelled_array_and_moves_the_poles_as_pre
     central = (up - down) / 0.0003
     assert up != down
     assert abs(central - exact) < 0.01 * abs(exact)
+
+
+def test_design_step_returns_the_moved_vehicle(vehicle):
+    s = vehicle.design_step(viscous=False, parameters=["body.H", "wing.C_W"])
+    assert [m["key"] for m in s["moves"]] == ["body.H", "wing.C_W"]
+    assert s["after"]["lift_to_drag"] > s["before"]["lift_to_drag"]
+    moved = s["vehicle"]
+    trim = moved.model(viscous=False).trim(mach=8.0, altitude=25_000.0)
+    assert trim.lift_to_drag == s["after"]["lift_to_drag"]
+    with pytest.raises(ValueError, match="design step"):
+        vehicle.design_step(step=0.5)

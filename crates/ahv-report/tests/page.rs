@@ -201,7 +201,10 @@ fn every_number_on_the_page_is_its_typed_result() {
     }
     let rows = cells(&dom, "design-step");
     assert_eq!(rows.len(), 3);
-    for (row, d) in rows.iter().zip([&step.before, &step.predicted, &step.after]) {
+    for (row, d) in rows
+        .iter()
+        .zip([&step.before, &step.predicted, &step.after])
+    {
         assert_eq!(row[0], num(d.lift_to_drag, 4));
         assert_eq!(row[3], num(d.ratio, 4));
     }

@@ -190,6 +190,14 @@ fn sensitivity(c: &mut Criterion) {
             ),
             |b| b.iter(|| request.run(black_box(&d))),
         );
+        let poles = ahv::study::sensitivity::poles::PoleSensitivityRequest { trim: request };
+        group.bench_function(
+            format!(
+                "trim, poles and zeros and their sensitivities, all parameters, {}",
+                if viscous { "viscous" } else { "inviscid" }
+            ),
+            |b| b.iter(|| poles.run(black_box(&d))),
+        );
     }
     group.bench_function("geometry tangents alone, all parameters", |b| {
         let keys: Vec<&str> = ahv::parameters::PARAMETERS.iter().map(|p| p.key).collect();

@@ -453,13 +453,18 @@ impl Description {
     /// and fits record it so that a fit is never flown on another vehicle.
     pub fn fingerprint(&self) -> String {
         use sha2::{Digest, Sha256};
-        // Serialising plain data (numbers, strings, tables) cannot fail; an empty text
-        // would still give a fingerprint, only a useless one.
-        let text = toml::to_string(self).unwrap_or_default();
-        Sha256::digest(text.as_bytes())
+        Sha256::digest(self.to_toml().as_bytes())
             .iter()
             .map(|b| format!("{b:02x}"))
             .collect()
+    }
+
+    /// The description as canonical TOML (no comments, fixed order), which
+    /// [`Description::from_toml`] reads back to the same description.
+    pub fn to_toml(&self) -> String {
+        // Serialising plain data (numbers, strings, tables) cannot fail; an empty text
+        // would still give a fingerprint, only a useless one.
+        toml::to_string(self).unwrap_or_default()
     }
 
     /// The embedded default vehicle.

@@ -80,6 +80,18 @@ class Vehicle:
         engine_limits: bool = True,
         parameters: Sequence[str] | None = None,
     ) -> Any: ...
+    def design_step(
+        self,
+        mach: float = 8.0,
+        altitude: float = 25000.0,
+        step: float = 0.02,
+        min_ratio: float = 2.5,
+        modes: int = 1,
+        viscous: bool = True,
+        structure_temperature: float = 310.15,
+        engine_limits: bool = True,
+        parameters: Sequence[str] | None = None,
+    ) -> dict[str, Any]: ...
     def structure(self, temperature: float = 310.15, modes: int = 4) -> dict[str, Any]: ...
     def trim_map(
         self,

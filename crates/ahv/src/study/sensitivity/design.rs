@@ -131,9 +131,17 @@ fn inf(a: &[f64]) -> f64 {
 
 /// The scaled move `Δq` from the gradients `g` of L/D and `c` of the ratio `r`, and whether it
 /// was projected to hold `r ≥ r_min` (module docs).
-fn direction(g: &[f64], c: &[f64], r: f64, r_min: f64, t: f64) -> Result<(Vec<f64>, bool)> {
+fn direction(
+    g: &[f64],
+    c: &[f64],
+    r: f64,
+    r_min: f64,
+    t: f64,
+    lift_to_drag: f64,
+) -> Result<(Vec<f64>, bool)> {
     let flat = |what: &'static str| Error::Unsupported { what };
-    if inf(g) == 0.0 {
+    // A gradient at round-off (the reference area and chord only normalise) has no direction.
+    if inf(g) <= 1e-12 * lift_to_drag.abs() {
         return Err(flat(
             "a design step where L/D does not move with any free parameter",
         ));
@@ -248,6 +256,11 @@ impl DesignStepRequest {
                     && s.trim.parameters[i].lift_to_drag.is_some()
             })
             .collect();
+        if free.is_empty() {
+            return Err(Error::Unsupported {
+                what: "a design step with no free parameter that has derivatives here",
+            });
+        }
         let scale = |i: usize| s.parameters[i].value.abs().max(1e-2);
         let (p, z) = (before.unstable_pole_per_s, before.rhp_zero_per_s);
         let g: Vec<f64> = free
@@ -263,7 +276,14 @@ impl DesignStepRequest {
                 (dz * p - z * dp) / (p * p) * scale(i)
             })
             .collect();
-        let (dq, projected) = direction(&g, &c, before.ratio, self.min_ratio, self.step)?;
+        let (dq, projected) = direction(
+            &g,
+            &c,
+            before.ratio,
+            self.min_ratio,
+            self.step,
+            before.lift_to_drag,
+        )?;
         let moves: Vec<Move> = free
             .iter()
             .zip(&dq)
@@ -389,15 +409,15 @@ mod tests {
     fn a_step_that_would_break_the_ratio_is_projected_onto_its_tangent_plane() {
         // L/D rises along q₁ and q₂; the ratio falls along q₁.
         let (g, c) = ([1.0, 1.0], [-10.0, 0.0]);
-        let (dq, projected) = direction(&g, &c, 3.0, 2.5, 0.1).unwrap();
+        let (dq, projected) = direction(&g, &c, 3.0, 2.5, 0.1, 5.0).unwrap();
         assert!(projected);
         assert_eq!(dq, vec![0.0, 0.1]);
         // With room to spare, steepest ascent.
-        let (dq, projected) = direction(&g, &c, 4.0, 2.5, 0.1).unwrap();
+        let (dq, projected) = direction(&g, &c, 4.0, 2.5, 0.1, 5.0).unwrap();
         assert!(!projected);
         assert_eq!(dq, vec![0.1, 0.1]);
         // Parallel gradients: no move holds the ratio.
-        assert!(direction(&g, &[-1.0, -1.0], 3.0, 2.9, 0.1).is_err());
-        assert!(direction(&[0.0, 0.0], &c, 3.0, 2.5, 0.1).is_err());
+        assert!(direction(&g, &[-1.0, -1.0], 3.0, 2.9, 0.1, 5.0).is_err());
+        assert!(direction(&[1e-15, 0.0], &c, 3.0, 2.5, 0.1, 5.0).is_err());
     }
 }
