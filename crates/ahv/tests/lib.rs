@@ -11,5 +11,6 @@ mod validate {
     mod aero;
     mod atmosphere;
     mod gas;
+    mod sensitivity;
     mod thermal;
 }

@@ -228,6 +228,45 @@ fn chunk_tangents(
         .collect())
 }
 
+impl super::Mesh {
+    /// The panels' derivatives along one direction from the vertices' derivatives `dv` (one
+    /// per vertex, m per unit): area, centroid and unit normal by the chain rule; the running
+    /// length does not move (a mesh of its own has no component leading edges to follow).
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] for a `dv` of another length than the vertices, or a non-finite
+    /// entry.
+    pub fn panel_tangent(&self, dv: &[[f64; 3]]) -> Result<PanelTangent> {
+        crate::error::check(
+            "vertex derivatives (one per vertex)",
+            dv.len() as f64,
+            crate::error::Limit::Within(self.vertices.len() as f64, self.vertices.len() as f64),
+        )?;
+        for v in dv.iter().flatten() {
+            crate::error::check("vertex derivative", *v, crate::error::Limit::Finite)?;
+        }
+        let n = self.triangles.len();
+        let mut p = PanelTangent {
+            area: Vec::with_capacity(n),
+            c: std::array::from_fn(|_| Vec::with_capacity(n)),
+            n: std::array::from_fn(|_| Vec::with_capacity(n)),
+            running_length: vec![0.0; n],
+        };
+        for t in &self.triangles {
+            let q = panel(
+                t.map(|i| self.vertices[i as usize]),
+                t.map(|i| dv[i as usize]),
+            );
+            p.area.push(q[0]);
+            for a in 0..3 {
+                p.c[a].push(q[1 + a]);
+                p.n[a].push(q[4 + a]);
+            }
+        }
+        Ok(p)
+    }
+}
+
 /// The change of a triangle's area, centroid and unit normal, as [`super::Mesh`] computes
 /// them from vertices `v`, when the vertices change by `dv`: with `n = (b − a) × (c − a)`,
 /// `dn = (db − da) × (c − a) + (b − a) × (dc − da)`, `dA = n̂·dn/2`,

@@ -25,6 +25,7 @@ use crate::parameters::{Directions, PARAMETERS, Parameter, parts};
 use crate::thermal::{Freestream, ThermalModel};
 
 pub mod design;
+pub mod mesh;
 pub mod poles;
 pub mod trim;
 
