@@ -1615,3 +1615,59 @@ fn pole_sensitivity_and_the_design_step_run_from_the_command_line() {
         refused(ahv().args(&args));
     }
 }
+
+#[test]
+fn mesh_sensitivities_from_vertex_derivatives() {
+    let data = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../ahv/tests/data/pysagas_wedge/"
+    );
+    let (stl, csv) = (
+        format!("{data}wedge.stl"),
+        format!("{data}wedge_sensitivity.csv"),
+    );
+    let base = [
+        "aero",
+        "--mesh",
+        &stl,
+        "--vertex-sensitivities",
+        &csv,
+        "--mach",
+        "6",
+        "--alpha",
+        "3",
+        "--viscous",
+        "off",
+        "--ref-area",
+        "1",
+        "--ref-length",
+        "1",
+    ];
+    let mut args = base.to_vec();
+    args.push("--json");
+    let v: Value = serde_json::from_str(&stdout(&args)).unwrap();
+    let rows = v["parameters"].as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["thickness", "chord", "wingspan"]);
+    // The span scales the wedge: dC/d(span) = C at span 1 with the reference fixed.
+    let cl = v["CL"].as_f64().unwrap();
+    assert!((rows[2]["dCL"].as_f64().unwrap() / cl - 1.0).abs() < 1e-6);
+    // One condition, inviscid; a file that is not the CSV names its line.
+    for (flag, value, says) in [
+        ("--mach", "6:7:1", "one condition"),
+        ("--viscous", "on", "inviscid"),
+    ] {
+        let mut args = base.to_vec();
+        let at = args.iter().position(|a| *a == flag).unwrap();
+        args[at + 1] = value;
+        let err = refused(ahv().args(&args));
+        assert!(err.contains(says), "{err}");
+    }
+    let mut args = base.to_vec();
+    args.extend(["--elevator", "2"]);
+    assert!(refused(ahv().args(&args)).contains("--elevator"));
+    let mut args = base.to_vec();
+    args[4] = &stl;
+    let err = refused(ahv().args(&args));
+    assert!(err.contains("vertex sensitivities"), "{err}");
+}

@@ -13,6 +13,8 @@ use crate::args::{Sweep, finite, sweep};
 use crate::commands::geometry::read_mesh;
 use crate::commands::vehicle::VehicleArgs;
 use crate::output::write_atomic;
+use ahv::study::sensitivity::mesh::{MeshSensitivityRequest, VertexSensitivities};
+use anyhow::Context as _;
 
 /// Flags of `ahv aero`.
 #[derive(Debug, Args)]
@@ -34,6 +36,12 @@ pub struct AeroArgs {
     /// A closed body from an STL file (metres) instead of the vehicle
     #[arg(long, value_name = "FILE.stl", requires_all = ["ref_area", "ref_length"], conflicts_with = "vehicle")]
     mesh: Option<PathBuf>,
+    /// With --mesh: the vertices' derivatives with respect to the generator's parameters
+    /// (hypervehicle / PySAGAS CSV: x,y,z then dxd<p>,dyd<p>,dzd<p> per parameter); prints
+    /// the exact dCL, dCD, dCm, dCA, dCN per parameter at one inviscid condition
+    /// (docs/sensitivity.md)
+    #[arg(long, value_name = "FILE.csv", requires = "mesh")]
+    vertex_sensitivities: Option<PathBuf>,
     /// Refuse a --mesh with a defect (open, non-manifold, inverted, duplicated faces, several
     /// solids) instead of warning
     #[arg(long, requires = "mesh")]
@@ -156,6 +164,9 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
         )?,
         None => AeroBody::vehicle(&args.vehicle.load()?)?,
     };
+    if let Some(path) = &args.vertex_sensitivities {
+        return vertex_sensitivities(args, &body, path);
+    }
     let deg = |s: &Sweep| -> Vec<f64> { s.values().iter().map(|d| d.to_radians()).collect() };
     let request = AeroSweepRequest {
         machs: args.mach.values(),
@@ -216,6 +227,66 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
                 r.cn,
                 r.lift_to_drag
             );
+        }
+    }
+    Ok(())
+}
+
+/// `ahv aero --mesh … --vertex-sensitivities …`: the coefficients' derivatives with respect
+/// to the mesh generator's parameters at one inviscid condition.
+fn vertex_sensitivities(
+    args: &AeroArgs,
+    body: &AeroBody,
+    path: &std::path::Path,
+) -> anyhow::Result<()> {
+    let (machs, alphas) = (args.mach.values(), args.alpha.values());
+    if machs.len() != 1 || alphas.len() != 1 || args.elevator.values() != [0.0] {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "--vertex-sensitivities differentiates at one condition: one --mach and one \
+             --alpha, no --elevator"
+        )));
+    }
+    if args.viscous == OnOff::On || args.vtk.is_some() || args.plot.is_some() {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "--vertex-sensitivities is inviscid and prints a table: give --viscous off, and \
+             no --vtk or --plot"
+        )));
+    }
+    let bytes = crate::input::read(path, "vertex sensitivities", ahv::io::limits::MESH_FILE)?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        crate::bad_input(anyhow::anyhow!(
+            "vertex sensitivities '{}': not UTF-8 text",
+            path.display()
+        ))
+    })?;
+    let s = VertexSensitivities::from_csv(&text, &body.mesh)
+        .with_context(|| format!("'{}'", path.display()))?;
+    let r = MeshSensitivityRequest {
+        mach: machs[0],
+        alpha: alphas[0].to_radians(),
+    }
+    .run(&body.model, &body.mesh, &s)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    if args.csv {
+        println!("parameter,dCL,dCD,dCm,dCA,dCN");
+    } else {
+        println!(
+            "Mach {} at α = {}°, inviscid: CL = {:.6}, CD = {:.6}, Cm = {:.6}\n\
+             derivatives per unit of each parameter\n{:<24} {:>13} {:>13} {:>13} {:>13} {:>13}",
+            machs[0], alphas[0], r.cl, r.cd, r.cm, "parameter", "dCL", "dCD", "dCm", "dCA", "dCN"
+        );
+    }
+    for p in &r.parameters {
+        let v = [p.cl, p.cd, p.cm, p.ca, p.cn];
+        if args.csv {
+            let cells: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+            println!("{},{}", p.name, cells.join(","));
+        } else {
+            let cells: Vec<String> = v.iter().map(|x| format!("{x:>13.6e}")).collect();
+            println!("{:<24} {}", p.name, cells.join(" "));
         }
     }
     Ok(())

@@ -19,6 +19,9 @@ use crate::geometry::Mesh;
 /// Most parameters one file may carry (each is a kernel pass per four).
 pub const MAX_PARAMETERS: usize = 1000;
 
+/// Most vertex derivatives (vertices × parameters) held at once: 1.2 GB.
+pub const MAX_DERIVATIVES: usize = 50_000_000;
+
 /// The vertices' derivatives with respect to named parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VertexSensitivities {
@@ -36,7 +39,8 @@ impl VertexSensitivities {
     ///
     /// # Errors
     /// [`Error::MeshFile`] naming the line for a malformed header or row, a non-finite
-    /// number, more than [`MAX_PARAMETERS`] parameters, a vertex given twice with different
+    /// number, more than [`MAX_PARAMETERS`] parameters or [`MAX_DERIVATIVES`] derivatives in
+    /// all, a vertex given twice with different
     /// derivatives, or a vertex of the mesh with no row.
     pub fn from_csv(text: &str, mesh: &Mesh) -> Result<VertexSensitivities> {
         let bad = |message: String| Error::MeshFile { message };
@@ -69,6 +73,15 @@ impl VertexSensitivities {
         if parameters.len() > MAX_PARAMETERS {
             return Err(bad(format!(
                 "vertex sensitivities: {} parameters, more than the {MAX_PARAMETERS} accepted",
+                parameters.len()
+            )));
+        }
+        let held = mesh.vertices.len().saturating_mul(parameters.len());
+        if held > MAX_DERIVATIVES {
+            return Err(bad(format!(
+                "vertex sensitivities: {} vertices × {} parameters = {held} derivatives, more \
+                 than the {MAX_DERIVATIVES} accepted",
+                mesh.vertices.len(),
                 parameters.len()
             )));
         }

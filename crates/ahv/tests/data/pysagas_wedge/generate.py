@@ -1,7 +1,8 @@
 """The PySAGAS reference of ahv's mesh sensitivities (tests/validate/sensitivity.rs).
 
 hypervehicle 0.7.1's parametric wedge (its hangar's `ParametricWedge`: a diamond section of
-thickness 0.1 and chord 1 extruded over a span of 1, 2 400 triangles) and its vertex
+thickness 0.1 and chord 1 extruded over a span of 1, 2 400 triangles, which hypervehicle winds
+inward — reversed here, so that the normals point out) and its vertex
 sensitivities (hypervehicle's `SensitivityStudy`, finite differences of 5 %: the wedge is
 linear in its parameters, so they are exact up to the STL's float32 coordinates); PySAGAS
 (hypysagas 0.15.3) `OPM` — oblique shock on windward faces, Prandtl–Meyer expansion on
@@ -40,13 +41,26 @@ def to_ahv(x, y, z):
     return x, -z, y
 
 
+def outward(name):
+    """The STL `name` with every triangle's winding reversed, as `outward-<name>`."""
+    m = stl_mesh.Mesh.from_file(name)
+    m.v1[:], m.v2[:] = m.v2.copy(), m.v1.copy()
+    m.update_normals()
+    v0, v1, v2 = (x.astype(np.float64) for x in (m.v0, m.v1, m.v2))
+    assert np.einsum("ij,ij->", v0, np.cross(v1, v2)) > 0, "still inward"
+    m.save("outward-" + name)
+    return "outward-" + name
+
+
 with tempfile.TemporaryDirectory() as work:
     os.chdir(work)
     study = SensitivityStudy(ParametricWedge, verbosity=0)
     study.dvdp(PARAMETERS, perturbation=5)
     study.to_csv()
-    stl_name = "Wedge-swept-0.stl"
     sens_name = "all_components_sensitivity.csv"
+    # hypervehicle winds this wedge's triangles inward (enclosed volume −0.05 m³): reversed
+    # here, for PySAGAS and ahv alike, so that the normals point out.
+    stl_name = outward("Wedge-swept-0.stl")
 
     cells = STL.load_from_file(stl_name, verbosity=0)
     flow = FlowState(mach=MACH, pressure=P, temperature=T, aoa=AOA_DEG)
@@ -82,8 +96,9 @@ with tempfile.TemporaryDirectory() as work:
         v.generate()
         v.to_stl("fd")
         name = [f for f in os.listdir(".") if f.startswith("fd") and f.endswith(".stl")][0]
-        c = STL.load_from_file(name, verbosity=0)
+        c = STL.load_from_file(outward(name), verbosity=0)
         os.remove(name)
+        os.remove("outward-" + name)
         return np.array(OPM(c, verbosity=0).solve(freestream=flow).coefficients(1.0, 1.0))
 
     central = {}
