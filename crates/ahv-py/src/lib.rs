@@ -8,6 +8,7 @@
 
 mod errors;
 mod linear;
+mod mesh;
 mod model;
 mod pool;
 mod vehicle;
@@ -21,6 +22,7 @@ fn _ahv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::Model>()?;
     m.add_class::<model::Trim>()?;
     m.add_class::<linear::LinearModel>()?;
+    m.add_function(wrap_pyfunction!(mesh::mesh_sensitivity, m)?)?;
     m.add_function(wrap_pyfunction!(pool::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(pool::get_num_threads, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -375,6 +375,17 @@ const MAX_FILE: u64 = ahv::io::limits::VEHICLE_FILE;
 
 /// The text of a regular file of at most [`MAX_FILE`] bytes (never a FIFO or a device).
 fn read(path: &std::path::Path) -> PyResult<String> {
+    let bytes = read_bytes(path, MAX_FILE)?;
+    String::from_utf8(bytes).map_err(|_| {
+        crate::errors::to_py(ahv::Error::File {
+            path: path.display().to_string(),
+            message: "not UTF-8 text".into(),
+        })
+    })
+}
+
+/// The bytes of a regular file of at most `limit` bytes (never a FIFO or a device).
+pub(crate) fn read_bytes(path: &std::path::Path, limit: u64) -> PyResult<Vec<u8>> {
     use std::io::Read;
     let fail = |message: String| {
         crate::errors::to_py(ahv::Error::File {
@@ -386,20 +397,17 @@ fn read(path: &std::path::Path) -> PyResult<String> {
     if !meta.is_file() {
         return Err(fail("not a regular file".into()));
     }
-    if meta.len() > MAX_FILE {
-        return Err(fail(format!(
-            "{} bytes: larger than {MAX_FILE}",
-            meta.len()
-        )));
+    if meta.len() > limit {
+        return Err(fail(format!("{} bytes: larger than {limit}", meta.len())));
     }
-    let mut text = String::new();
+    let mut bytes = vec![];
     std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_FILE + 1).read_to_string(&mut text))
+        .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
         .map_err(|e| fail(e.to_string()))?;
-    if text.len() as u64 > MAX_FILE {
-        return Err(fail(format!("larger than {MAX_FILE} bytes")));
+    if bytes.len() as u64 > limit {
+        return Err(fail(format!("larger than {limit} bytes")));
     }
-    Ok(text)
+    Ok(bytes)
 }
 
 /// A weights mapping as JSON text (`None` stays `None`).

@@ -194,3 +194,20 @@ def test_design_step_returns_the_moved_vehicle(vehicle):
     assert trim.lift_to_drag == s["after"]["lift_to_drag"]
     with pytest.raises(ValueError, match="design step"):
         vehicle.design_step(step=0.5)
+
+
+def test_mesh_sensitivity_from_vertex_derivatives():
+    import ahv
+
+    data = pathlib.Path(__file__).resolve().parents[2] / "ahv" / "tests" / "data" / "pysagas_wedge"
+    s = ahv.mesh_sensitivity(data / "wedge.stl", data / "wedge_sensitivity.csv", mach=6.0,
+                             alpha=math.radians(3.0), ref_area=1.0, ref_length=1.0)
+    assert s.dims == ("parameter", "coefficient")
+    assert list(s.parameter.values) == ["thickness", "chord", "wingspan"]
+    # The span scales the wedge: dC/d(span) = C with the reference fixed.
+    assert abs(float(s.sel(parameter="wingspan", coefficient="CL")) / s.attrs["CL"] - 1) < 1e-6
+    with pytest.raises(ValueError, match="pressure method"):
+        ahv.mesh_sensitivity(data / "wedge.stl", data / "wedge_sensitivity.csv", 6.0, 0.05,
+                             1.0, 1.0, windward="no-such-method")
+    with pytest.raises(ahv.MeshFileError, match="vertex sensitivities"):
+        ahv.mesh_sensitivity(data / "wedge.stl", data / "generate.py", 6.0, 0.05, 1.0, 1.0)

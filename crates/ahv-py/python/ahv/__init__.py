@@ -19,6 +19,7 @@ from ._ahv import (
     Vehicle,
     __version__,
     get_num_threads,
+    mesh_sensitivity,
     set_num_threads,
 )
 from . import _errors
@@ -30,6 +31,7 @@ __all__ = [
     "Trim",
     "LinearModel",
     "set_num_threads",
+    "mesh_sensitivity",
     "get_num_threads",
     "__version__",
     *_errors.__all__,

@@ -14,6 +14,7 @@ __all__ = [
     "Vehicle",
     "__version__",
     "get_num_threads",
+    "mesh_sensitivity",
     "set_num_threads",
 ]
 
@@ -21,6 +22,17 @@ __version__: str
 
 _FloatArray = npt.NDArray[np.float64]
 
+def mesh_sensitivity(
+    mesh: str | os.PathLike[str],
+    vertex_sensitivities: str | os.PathLike[str],
+    mach: float,
+    alpha: float,
+    ref_area: float,
+    ref_length: float,
+    moment_ref: tuple[float, float, float] = ...,
+    windward: str = "tangent-wedge",
+    leeward: str = "prandtl-meyer",
+) -> Any: ...
 def set_num_threads(n: int) -> None:
     """Bounds the threads every later analysis uses to `n` (1–1024); 0: one per core."""
 

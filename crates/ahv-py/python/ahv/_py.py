@@ -264,3 +264,28 @@ def pole_sensitivity(result: dict[str, Any]):
         name="pole_sensitivity",
         attrs=attrs,
     )
+
+
+MESH_COLUMNS = ("dCL", "dCD", "dCm", "dCA", "dCN")
+
+
+def mesh_sensitivity(result: dict[str, Any]):
+    """`ahv aero --mesh … --vertex-sensitivities … --json` as an xarray.DataArray over
+    (parameter, coefficient = CL CD Cm CA CN), per unit of each parameter; the coefficients in
+    `attrs`."""
+    import xarray as xr
+
+    rows = result["parameters"]
+    data = np.array([[r[c] for c in MESH_COLUMNS] for r in rows], dtype=float).reshape(
+        len(rows), len(MESH_COLUMNS)
+    )
+    return xr.DataArray(
+        data,
+        dims=("parameter", "coefficient"),
+        coords={
+            "parameter": [r["name"] for r in rows],
+            "coefficient": [c[1:] for c in MESH_COLUMNS],
+        },
+        name="mesh_sensitivity",
+        attrs={k: v for k, v in result.items() if k != "parameters"},
+    )
