@@ -1604,6 +1604,33 @@ fn pole_sensitivity_and_the_design_step_run_from_the_command_line() {
     let s: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(s["moves"].as_array().unwrap().len(), 2);
     assert!(s["after"]["lift_to_drag"].as_f64() > s["before"]["lift_to_drag"].as_f64());
+    // The engine's limits lifted: a trim beyond them (q = 181 kPa at 22 km) is analysed.
+    let out = stdout(&[
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "poles",
+        "--altitude",
+        "22000",
+        "--engine-limits",
+        "off",
+        "--viscous",
+        "off",
+        "--parameters",
+        "body.L",
+        "--json",
+    ]);
+    assert!(out.contains("dpoles"));
+    // The design step's flags belong to it.
+    let err = refused(ahv().args([
+        "sensitivity",
+        "--geometry",
+        "--of",
+        "poles",
+        "--step",
+        "0.1",
+    ]));
+    assert!(err.contains("--of design"), "{err}");
     for bad in [
         vec!["--step", "0.5"],
         vec!["--min-ratio", "0.5"],
@@ -1663,6 +1690,10 @@ fn mesh_sensitivities_from_vertex_derivatives() {
         let err = refused(ahv().args(&args));
         assert!(err.contains(says), "{err}");
     }
+    let mut args = base.to_vec();
+    let at = args.iter().position(|a| *a == "--alpha").unwrap();
+    args[at + 1] = "90";
+    assert!(refused(ahv().args(&args)).contains("90°"));
     let mut args = base.to_vec();
     args.extend(["--elevator", "2"]);
     assert!(refused(ahv().args(&args)).contains("--elevator"));

@@ -220,6 +220,13 @@ pub enum Error {
         /// What went wrong: unreadable, malformed, or not what it claims to be.
         message: String,
     },
+    /// A vehicle design step cannot be taken as asked: no step of the allowed size keeps its
+    /// promise (L/D up, the zero-to-pole ratio held) on the moved vehicle.
+    #[error("design step: {reason}")]
+    NoDesignStep {
+        /// Why, in words, with the numbers.
+        reason: String,
+    },
     /// A control design cannot be made as asked: no stabilising gain, a loop that cannot
     /// be closed, a weight that is not positive.
     #[error("control design: {reason}")]

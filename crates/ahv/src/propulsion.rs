@@ -263,6 +263,16 @@ impl<G: Scalar> Engine<G> {
         }
     }
 
+    /// The same engine with `other`'s operating limits (the limits are numbers of the file
+    /// or lifted, whatever the geometry's scalar).
+    pub fn with_operating_limits_of<H>(&self, other: &Engine<H>) -> Engine<G> {
+        Engine {
+            q_range: other.q_range,
+            min_mass_flow: other.min_mass_flow,
+            ..self.clone()
+        }
+    }
+
     /// Whether dynamic pressure `q` (Pa) and captured mass flow `mass_flow` (kg/s) lie
     /// inside the operating limits of the vehicle file.
     pub fn within_operating_limits(&self, q: f64, mass_flow: f64) -> bool {

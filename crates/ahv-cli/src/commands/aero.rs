@@ -252,6 +252,18 @@ fn vertex_sensitivities(
              no --vtk or --plot"
         )));
     }
+    // The freestream altitude does not enter an inviscid coefficient, but a typed one must be
+    // valid; α is checked in the degrees it was typed in.
+    ahv::atmosphere::us76(args.altitude)?;
+    // The library's limit, ±1.5 rad.
+    let limit = 1.5f64.to_degrees();
+    if alphas[0].abs() > limit {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "angle of attack = {}° is outside the valid range: must be in [−{limit:.2}°, \
+             {limit:.2}°]",
+            alphas[0]
+        )));
+    }
     let bytes = crate::input::read(path, "vertex sensitivities", ahv::io::limits::MESH_FILE)?;
     let text = String::from_utf8(bytes).map_err(|_| {
         crate::bad_input(anyhow::anyhow!(
@@ -266,6 +278,16 @@ fn vertex_sensitivities(
         alpha: alphas[0].to_radians(),
     }
     .run(&body.model, &body.mesh, &s)?;
+    if r.detached_share > ahv::study::aero::DETACHED_WARNING {
+        eprintln!(
+            "warning: the shock detaches on {:.0} % of the panels at Mach {}, α {}° (their \
+             windward law falls back to modified Newtonian): for a blunt body --windward \
+             modified-newtonian fits",
+            100.0 * r.detached_share,
+            machs[0],
+            alphas[0]
+        );
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(());

@@ -36,6 +36,11 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
              --first-mode-hz do not apply"
         )));
     }
+    if args.of != Of::Design && (args.step.is_some() || args.min_ratio.is_some()) {
+        return Err(crate::bad_input(anyhow::anyhow!(
+            "--step and --min-ratio are the design step's: give --of design"
+        )));
+    }
     if args.of != Of::Coefficients {
         if args.alpha.is_some() || args.elevator.is_some() || args.fer.is_some() {
             return Err(crate::bad_input(anyhow::anyhow!(
@@ -60,8 +65,8 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
             }
             let s = DesignStepRequest {
                 sensitivity: PoleSensitivityRequest { trim: request },
-                step: args.step,
-                min_ratio: args.min_ratio,
+                step: args.step.unwrap_or(0.02),
+                min_ratio: args.min_ratio.unwrap_or(2.5),
             }
             .run(&d)?;
             if args.json {
@@ -280,9 +285,14 @@ fn pole_table(s: &PoleSensitivity) -> String {
 
 fn design_table(s: &DesignStep) -> String {
     let mut out = format!(
-        "one design step: the largest change {:.1} % of a parameter, the RHP zero held at ≥ {} × the \
-         unstable pole{}\n{:<10} {:>10} {:>14} {:>14} {:>8}\n",
+        "one design step: the largest change {:.3} % of a parameter{}, the RHP zero held at ≥ {} × \
+         the unstable pole{}\n{:<10} {:>10} {:>14} {:>14} {:>8}\n",
         100.0 * s.step,
+        match s.halvings {
+            0 => String::new(),
+            1 => " (the asked step halved once)".into(),
+            n => format!(" (the asked step halved {n} times)"),
+        },
         s.min_ratio,
         if s.projected {
             " (gradient projected to hold the ratio)"
@@ -321,6 +331,9 @@ fn design_table(s: &DesignStep) -> String {
             m.to,
             100.0 * (m.to - m.from) / m.from.abs().max(1e-2)
         );
+    }
+    for (key, why) in &s.fixed {
+        let _ = writeln!(out, "{key:<30} not moved: {why}");
     }
     out
 }

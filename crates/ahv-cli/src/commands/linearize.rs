@@ -290,13 +290,13 @@ pub struct SensitivityArgs {
     )]
     pub(crate) parameters: Vec<String>,
     /// With --geometry --of design: the largest relative change of any one parameter
-    /// (1e-6 to 0.2)
-    #[arg(long, value_name = "STEP", default_value = "0.02", value_parser = finite, requires = "geometry", allow_negative_numbers = true)]
-    pub(crate) step: f64,
+    /// (1e-6 to 0.2; default 0.02)
+    #[arg(long, value_name = "STEP", value_parser = finite, requires = "geometry", allow_negative_numbers = true)]
+    pub(crate) step: Option<f64>,
     /// With --geometry --of design: the least ratio of the δe → γ right-half-plane zero to the
-    /// unstable short-period pole (from 1 to the vehicle's own)
-    #[arg(long, value_name = "RATIO", default_value = "2.5", value_parser = finite, requires = "geometry", allow_negative_numbers = true)]
-    pub(crate) min_ratio: f64,
+    /// unstable short-period pole (from 1 to the vehicle's own; default 2.5)
+    #[arg(long, value_name = "RATIO", value_parser = finite, requires = "geometry", allow_negative_numbers = true)]
+    pub(crate) min_ratio: Option<f64>,
     /// With --geometry: print CSV
     #[arg(long, conflicts_with = "json", requires = "geometry")]
     pub(crate) csv: bool,

@@ -257,10 +257,20 @@ impl AeroModel {
         methods: impl Fn(Component) -> (PressureMethod, PressureMethod, DahlemBuckK),
         reference: Reference,
     ) -> Result<AeroModel> {
-        check("reference area (m²)", reference.area, Limit::Above(0.0))?;
-        check("reference length (m)", reference.length, Limit::Above(0.0))?;
+        // Bounds that keep every coefficient finite: a body of any size from a millimetre
+        // to a kilometre, as the vehicle's lengths (docs/errors.md).
+        check(
+            "reference area (m²)",
+            reference.area,
+            Limit::Within(1e-9, 1e9),
+        )?;
+        check(
+            "reference length (m)",
+            reference.length,
+            Limit::Within(1e-6, 1e6),
+        )?;
         for v in reference.moment {
-            check("moment reference (m)", v, Limit::Finite)?;
+            check("moment reference (m)", v, Limit::Within(-1e6, 1e6))?;
         }
         let mut m = AeroModel::build(mesh, methods, reference);
         m.batch = m.make_batch();

@@ -23,6 +23,9 @@ use crate::linear::{ModeKind, analyse};
 use crate::model::Model as _;
 use crate::parameters::Parameter;
 
+/// Most halvings of a step whose moved vehicle does not keep the promise (1/64 of it).
+const MAX_HALVINGS: u32 = 6;
+
 /// The parameters a designer moves: the shape of the body, wing, elevator and inlet. Not the
 /// mass (a budget, not a shape), the reference area and chord (normalisations, which move
 /// nothing physical), `wing.x_te` (not differentiable at the default) nor `mass.taper`.
@@ -93,14 +96,19 @@ pub struct Move {
 /// trimmed and analysed again.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignStep {
-    /// The largest relative change of any one parameter.
+    /// The largest relative change of any one parameter taken (the asked one, halved
+    /// [`DesignStep::halvings`] times).
     pub step: f64,
     /// The least ratio asked.
     pub min_ratio: f64,
     /// Whether the gradient was projected to hold the ratio.
     pub projected: bool,
+    /// How many times the step was halved before the moved vehicle kept the promise.
+    pub halvings: u32,
     /// Every free parameter's move (those with derivatives), in request order.
     pub moves: Vec<Move>,
+    /// The free parameters that do not move, with the reason (no derivative here).
+    pub fixed: Vec<(&'static str, String)>,
     /// The vehicle as it was.
     pub before: DesignPoint,
     /// The first-order prediction.
@@ -226,7 +234,8 @@ impl DesignStepRequest {
     /// # Errors
     /// A step outside [10⁻⁶, 0.2], a least ratio below 1 or above the vehicle's own;
     /// [`Error::Unsupported`] for a vehicle with no unstable short-period pole or no real RHP
-    /// zero; the moved vehicle's errors (an invalid description, no trim).
+    /// zero; [`Error::NoDesignStep`] when no step down to 1/64 of the asked one leaves a
+    /// moved vehicle that is valid, trims, and keeps L/D rising with the ratio held.
     pub fn run_from(&self, d: &Description, s: &PoleSensitivity) -> Result<DesignStep> {
         check(
             "design step (largest relative change)",
@@ -254,6 +263,16 @@ impl DesignStepRequest {
                 keys.contains(&s.parameters[i].key)
                     && s.parameters[i].poles.is_some()
                     && s.trim.parameters[i].lift_to_drag.is_some()
+            })
+            .collect();
+        let fixed: Vec<(&'static str, String)> = (0..s.parameters.len())
+            .filter(|&i| keys.contains(&s.parameters[i].key) && !free.contains(&i))
+            .map(|i| {
+                let why = s.parameters[i]
+                    .unavailable
+                    .clone()
+                    .unwrap_or_else(|| "no derivative here".into());
+                (s.parameters[i].key, why)
             })
             .collect();
         if free.is_empty() {
@@ -284,46 +303,82 @@ impl DesignStepRequest {
             self.step,
             before.lift_to_drag,
         )?;
-        let moves: Vec<Move> = free
-            .iter()
-            .zip(&dq)
-            .map(|(&i, q)| {
-                let r = &s.parameters[i];
-                Move {
-                    key: r.key,
-                    unit: r.unit,
-                    from: r.value,
-                    to: r.value + q * scale(i),
+        // Backtracking (Nocedal & Wright, *Numerical Optimization*, 2nd ed., §3.1): the
+        // first-order step can overshoot — a moved vehicle that is not valid, does not trim,
+        // or breaks the promise to second order — so it is halved until the moved vehicle,
+        // analysed afresh, keeps it.
+        let mut last = String::new();
+        for halvings in 0..=MAX_HALVINGS {
+            let t = 0.5f64.powi(halvings as i32);
+            let moves: Vec<Move> = free
+                .iter()
+                .zip(&dq)
+                .map(|(&i, q)| {
+                    let r = &s.parameters[i];
+                    Move {
+                        key: r.key,
+                        unit: r.unit,
+                        from: r.value,
+                        to: r.value + t * q * scale(i),
+                    }
+                })
+                .collect();
+            let along = |k: usize, zero: bool| -> f64 {
+                free.iter()
+                    .zip(&dq)
+                    .map(|(&i, q)| {
+                        let r = &s.parameters[i];
+                        let v = if zero { &r.zeros } else { &r.poles };
+                        v.as_ref().map_or(0.0, |v| v[k].dre) * t * q * scale(i)
+                    })
+                    .sum()
+            };
+            let predicted = DesignPoint {
+                lift_to_drag: before.lift_to_drag + t * dot(&g, &dq),
+                unstable_pole_per_s: p + along(sp, false),
+                rhp_zero_per_s: z + along(zi, true),
+                ratio: before.ratio + t * dot(&c, &dq),
+            };
+            let step = DesignStep {
+                step: t * self.step,
+                min_ratio: self.min_ratio,
+                projected,
+                halvings,
+                moves,
+                fixed: fixed.clone(),
+                before,
+                predicted,
+                after: before,
+            };
+            let after = step.apply(d).and_then(|e| self.analysed(&e));
+            match after {
+                Ok(a) if a.lift_to_drag > before.lift_to_drag && a.ratio >= self.min_ratio => {
+                    return Ok(DesignStep { after: a, ..step });
                 }
-            })
-            .collect();
-        let dp: f64 = free
-            .iter()
-            .zip(&dq)
-            .map(|(&i, q)| s.parameters[i].poles.as_ref().map_or(0.0, |v| v[sp].dre) * q * scale(i))
-            .sum();
-        let dz: f64 = free
-            .iter()
-            .zip(&dq)
-            .map(|(&i, q)| s.parameters[i].zeros.as_ref().map_or(0.0, |v| v[zi].dre) * q * scale(i))
-            .sum();
-        let predicted = DesignPoint {
-            lift_to_drag: before.lift_to_drag + dot(&g, &dq),
-            unstable_pole_per_s: p + dp,
-            rhp_zero_per_s: z + dz,
-            ratio: before.ratio + dot(&c, &dq),
-        };
-        let mut step = DesignStep {
-            step: self.step,
-            min_ratio: self.min_ratio,
-            projected,
-            moves,
-            before,
-            predicted,
-            after: before,
-        };
-        step.after = self.analysed(&step.apply(d)?)?;
-        Ok(step)
+                Ok(a) => {
+                    last = format!(
+                        "at a largest change of {:.3} % the moved vehicle has L/D {:.5} (from \
+                         {:.5}) and a zero-to-pole ratio {:.4} (at least {} asked)",
+                        100.0 * t * self.step,
+                        a.lift_to_drag,
+                        before.lift_to_drag,
+                        a.ratio,
+                        self.min_ratio
+                    );
+                }
+                Err(e) => {
+                    last = format!("at a largest change of {:.3} %: {e}", 100.0 * t * self.step);
+                }
+            }
+        }
+        Err(Error::NoDesignStep {
+            reason: format!(
+                "no step of {MAX_HALVINGS} halvings of {} % keeps L/D rising and the ratio at \
+                 least {}; the last tried: {last}",
+                100.0 * self.step,
+                self.min_ratio
+            ),
+        })
     }
 
     /// L/D, the unstable pole and the RHP zero of vehicle `d`, trimmed and analysed afresh.
@@ -403,6 +458,22 @@ mod tests {
             .fold(0.0, f64::max);
         assert!((largest - 0.02).abs() < 1e-12, "{largest}");
         assert_eq!(s.moves.len(), FREE.len());
+        assert_eq!(s.halvings, 0);
+        // A floor just below the vehicle's own ratio: the projected step holds it to first
+        // order only, loses it to second order, and is halved until the moved vehicle keeps it.
+        let tight = DesignStepRequest {
+            sensitivity: PoleSensitivityRequest {
+                trim: TrimSensitivityRequest {
+                    keys: vec!["body.L".into(), "body.W_E".into()],
+                    ..request.sensitivity.trim.clone()
+                },
+            },
+            min_ratio: 3.91,
+            ..request
+        };
+        let s = tight.run(&d).unwrap();
+        assert!(s.projected && s.halvings >= 1, "{s:?}");
+        assert!(s.after.ratio >= 3.91 && s.after.lift_to_drag > s.before.lift_to_drag);
     }
 
     #[test]

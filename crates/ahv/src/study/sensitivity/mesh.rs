@@ -22,6 +22,10 @@ pub const MAX_PARAMETERS: usize = 1000;
 /// Most vertex derivatives (vertices × parameters) held at once: 1.2 GB.
 pub const MAX_DERIVATIVES: usize = 50_000_000;
 
+/// Largest vertex derivative accepted (m per unit of a parameter): beyond it the panel
+/// derivatives overflow.
+pub const MAX_VERTEX_DERIVATIVE: f64 = 1e9;
+
 /// The vertices' derivatives with respect to named parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VertexSensitivities {
@@ -39,11 +43,15 @@ impl VertexSensitivities {
     ///
     /// # Errors
     /// [`Error::MeshFile`] naming the line for a malformed header or row, a non-finite
-    /// number, more than [`MAX_PARAMETERS`] parameters or [`MAX_DERIVATIVES`] derivatives in
-    /// all, a vertex given twice with different
+    /// number or one beyond [`MAX_VERTEX_DERIVATIVE`], a parameter name given twice or with
+    /// a character other than letters, digits and `_ . : -`, more than [`MAX_PARAMETERS`]
+    /// parameters or [`MAX_DERIVATIVES`] derivatives in all, a vertex given twice with
+    /// different
     /// derivatives, or a vertex of the mesh with no row.
     pub fn from_csv(text: &str, mesh: &Mesh) -> Result<VertexSensitivities> {
         let bad = |message: String| Error::MeshFile { message };
+        // A UTF-8 byte-order mark, as some Windows tools write, is not part of the header.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
@@ -66,6 +74,21 @@ impl VertexSensitivities {
                 return Err(bad(format!(
                     "vertex sensitivities, line 1: columns '{}' are not dxd<p>,dyd<p>,dzd<p>",
                     c.join(",")
+                )));
+            }
+            // Names go into CSV and terminal output unquoted: a safe alphabet only.
+            if !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_.:-".contains(c))
+            {
+                return Err(bad(format!(
+                    "vertex sensitivities, line 1: parameter name {name:?} has a character \
+                     other than letters, digits and _ . : -"
+                )));
+            }
+            if parameters.iter().any(|p| p == name) {
+                return Err(bad(format!(
+                    "vertex sensitivities, line 1: parameter '{name}' is given twice"
                 )));
             }
             parameters.push(name.to_string());
@@ -109,6 +132,13 @@ impl VertexSensitivities {
             let Some(&i) = index.get(&[values[0], values[1], values[2]].map(key)) else {
                 continue;
             };
+            if let Some(v) = values[3..].iter().find(|v| v.abs() > MAX_VERTEX_DERIVATIVE) {
+                return Err(bad(format!(
+                    "vertex sensitivities, line {}: a derivative of {v:e} m per unit is beyond \
+                     the {MAX_VERTEX_DERIVATIVE:e} accepted",
+                    line + 1
+                )));
+            }
             for (p, d) in values[3..].chunks(3).enumerate() {
                 let old = vertices[p][i];
                 if !old[0].is_nan() && old != [d[0], d[1], d[2]] {
@@ -189,6 +219,11 @@ pub struct MeshSensitivity {
     /// C_m.
     #[serde(rename = "Cm")]
     pub cm: f64,
+    /// Panels beyond shock detachment (their windward law falls back to modified Newtonian).
+    pub detached_panels: usize,
+    /// Their share of all the panels (the faces warn above
+    /// [`crate::study::aero::DETACHED_WARNING`]).
+    pub detached_share: f64,
     /// One row per parameter, in the file's order.
     pub parameters: Vec<MeshParameterSensitivity>,
 }
@@ -249,6 +284,8 @@ impl MeshSensitivityRequest {
             cl: k.cl,
             cd: k.cd,
             cm: k.cm,
+            detached_panels: k.detached_panels,
+            detached_share: k.detached_panels as f64 / mesh.triangles.len().max(1) as f64,
             parameters,
         })
     }
@@ -284,6 +321,8 @@ mod tests {
         let rows = "x,y,z,dxds,dyds,dzds\n0,0,0,0,0,0\n1,0,0,1,0,0\n0,1,0,0,1,0\n0,0,1,0,0,1\n9,9,9,5,5,5\n";
         let s = VertexSensitivities::from_csv(rows, &m).unwrap();
         assert_eq!(s.parameters, ["s"]);
+        let bom = format!("\u{feff}{}", rows.replace('\n', "\r\n"));
+        assert_eq!(VertexSensitivities::from_csv(&bom, &m).unwrap(), s);
         for (v, d) in m.vertices.iter().zip(&s.vertices[0]) {
             assert_eq!(v, d, "a uniform scaling: dv/ds = v");
         }
@@ -329,6 +368,9 @@ mod tests {
             ("x,y,z,dxds,dyds,dzds\n0,0,0,0,0,nan\n", "line 2"),
             ("x,y,z,dxds,dyds,dzds\n0,0,0,0,0,0\n0,0,0,1,0,0\n", "twice"),
             ("x,y,z,dxds,dyds,dzds\n0,0,0,0,0,0\n", "no row"),
+            ("x,y,z,dxds,dyds,dzds\n0,0,0,0,0,1e300\n", "beyond"),
+            ("x,y,z,dxds,dyds,dzds,dxds,dyds,dzds\n", "twice"),
+            ("x,y,z,dxda\"b,dyda\"b,dzda\"b\n", "character"),
         ] {
             let e = VertexSensitivities::from_csv(text, &m)
                 .unwrap_err()

@@ -667,7 +667,8 @@ pub(crate) fn seeded_engine(
             ]
         })
         .collect();
-    Engine::seeded(&flow, panels, source, d, seed)
+    // The plain engine's limits: lifted when the vehicle's are (`engine_limits` off).
+    Engine::seeded(&flow, panels, source, d, seed).with_operating_limits_of(plain)
 }
 
 #[cfg(test)]
