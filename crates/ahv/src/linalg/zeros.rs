@@ -222,6 +222,14 @@ pub fn transmission_zeros(
     finite_generalized_eigenvalues(&af, &ef, norm)
 }
 
+/// The eigenvalues of `E⁻¹A` (`E` invertible), sorted as the zeros are.
+fn eigenvalues_of_quotient(a: &DMatrix<f64>, e: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    let quotient = e.clone().lu().solve(a).ok_or_else(singular)?;
+    let mut zeros = super::eig(&quotient)?.values;
+    zeros.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
+    Ok(zeros)
+}
+
 fn singular() -> Error {
     Error::NonFinite {
         quantity: "transmission zeros of a system with a singular pencil",
@@ -264,6 +272,13 @@ fn finite_generalized_eigenvalues(
         solver: "QZ (faer gevd_real)",
         iterations: 0, // faer does not report its count
     })?;
+    // faer 0.24.4's QZ can return α = β = 0 for most of a regular pencil of a few dozen
+    // (a 34 × 34 one: 30 of 34), without an error — LAPACK's sign of a singular pencil, which
+    // this one is not. The pencil here has no infinite eigenvalue (the reduction removed
+    // them), so `E` is invertible and the eigenvalues are those of `E⁻¹A`.
+    if (0..size).any(|j| s_re[j] == 0.0 && s_im[j] == 0.0 && beta[j] == 0.0) {
+        return eigenvalues_of_quotient(a, e);
+    }
     // A complex pair (α_j, α_{j+1}) is taken as λ_j = α_j/β_j and its conjugate: faer 0.24.4
     // returns a β_{j+1} inconsistent with α_{j+1} for a pair deflated by its 2 × 2 QZ step
     // (`gevd::qz_real`: β_{j+1} takes the scale of β_j while α_{j+1} has that of LAPACK's

@@ -435,6 +435,38 @@ mod vehicle_tests {
 }
 
 #[cfg(test)]
+mod many_modes {
+    use super::*;
+    use crate::description::Description;
+    use crate::trim::trim;
+    use crate::vehicle::{Options, Vehicle};
+
+    /// faer's QZ returned α = β = 0 for 30 of the 34 eigenvalues of the reduced δe → γ pencil
+    /// with 15 bending modes, silently: the zeros dropped from 2n + 4 to 4, and the RHP zero
+    /// moved from 5.754 to 5.460. Every zero is there now, the RHP zero as with few modes.
+    #[test]
+    fn the_zeros_of_a_vehicle_with_many_modes_are_all_found() {
+        let d = Description::default_vehicle();
+        let rhp = |modes: usize| {
+            let v =
+                Vehicle::new(&d, Options::default().with_modes(modes).with_viscous(false)).unwrap();
+            let t = trim(&v, 8.0, 25_000.0).unwrap();
+            let ss = linearize(&v, &t.state, &[t.elevator, t.fer], &[Output::FlightPath]).unwrap();
+            let b: Vec<f64> = ss.b.column(0).iter().copied().collect();
+            let c: Vec<f64> = ss.c.row(0).iter().copied().collect();
+            let z = siso_zeros(&ss.a, &b, &c).unwrap();
+            assert_eq!(z.len(), 2 * modes + 4, "{modes} modes: {z:?}");
+            z.iter()
+                .filter(|z| z.re > 1.0 && z.im == 0.0)
+                .map(|z| z.re)
+                .fold(0.0, f64::max)
+        };
+        let (few, many) = (rhp(1), rhp(15));
+        assert!((many / few - 1.0).abs() < 1e-3, "{few} {many}");
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
