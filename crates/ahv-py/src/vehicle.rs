@@ -449,6 +449,27 @@ fn control_request(
     })
 }
 
+/// The trim-sensitivity request of the Python arguments (trim, pole and design sensitivities).
+fn trim_request(
+    mach: f64,
+    altitude: f64,
+    modes: i64,
+    viscous: bool,
+    structure_temperature: f64,
+    engine_limits: bool,
+    parameters: Option<Vec<String>>,
+) -> PyResult<ahv::study::sensitivity::trim::TrimSensitivityRequest> {
+    Ok(ahv::study::sensitivity::trim::TrimSensitivityRequest {
+        mach,
+        altitude,
+        modes: count("modes", modes, 1, 20)?,
+        viscous,
+        structure_temperature,
+        engine_limits,
+        keys: parameters.unwrap_or_default(),
+    })
+}
+
 fn json<T: serde::Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| runtime(e.to_string()))
 }
@@ -597,15 +618,15 @@ impl Vehicle {
         engine_limits: bool,
         parameters: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let r = ahv::study::sensitivity::trim::TrimSensitivityRequest {
+        let r = trim_request(
             mach,
             altitude,
-            modes: count("modes", modes, 1, 20)?,
+            modes,
             viscous,
             structure_temperature,
             engine_limits,
-            keys: parameters.unwrap_or_default(),
-        };
+            parameters,
+        )?;
         let d = &self.description;
         let text = json(&py.detach(|| r.run(d)).py()?)?;
         let value = py.import("json")?.call_method1("loads", (text,))?;
@@ -632,15 +653,15 @@ impl Vehicle {
         parameters: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let r = ahv::study::sensitivity::poles::PoleSensitivityRequest {
-            trim: ahv::study::sensitivity::trim::TrimSensitivityRequest {
+            trim: trim_request(
                 mach,
                 altitude,
-                modes: count("modes", modes, 1, 20)?,
+                modes,
                 viscous,
                 structure_temperature,
                 engine_limits,
-                keys: parameters.unwrap_or_default(),
-            },
+                parameters,
+            )?,
         };
         let d = &self.description;
         let text = json(&py.detach(|| r.run(d)).py()?)?;
@@ -673,15 +694,15 @@ impl Vehicle {
     ) -> PyResult<Bound<'py, PyAny>> {
         let r = ahv::study::sensitivity::design::DesignStepRequest {
             sensitivity: ahv::study::sensitivity::poles::PoleSensitivityRequest {
-                trim: ahv::study::sensitivity::trim::TrimSensitivityRequest {
+                trim: trim_request(
                     mach,
                     altitude,
-                    modes: count("modes", modes, 1, 20)?,
+                    modes,
                     viscous,
                     structure_temperature,
                     engine_limits,
-                    keys: parameters.unwrap_or_default(),
-                },
+                    parameters,
+                )?,
             },
             step,
             min_ratio,
