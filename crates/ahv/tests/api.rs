@@ -55,6 +55,16 @@ fn matrix(rows: usize, cols: usize, values: &[f64]) -> DMatrix<f64> {
     DMatrix::from_fn(rows, cols, |i, j| values[(i * cols + j) % values.len()])
 }
 
+/// The case proptest found (2026-12-21): an entry of f64::MAX beside a subnormal one gave an
+/// `Ok` with an infinite eigenvalue.
+#[test]
+fn an_eigenvalue_near_overflow_is_a_typed_error() {
+    let mut values = vec![0.0; 8];
+    values.extend([-6.575495212968533, 2.2250738585072014e-308, f64::MAX]);
+    let a = matrix(4, 4, &values);
+    assert!(matches!(eig(&a), Err(ahv::Error::OutOfRange { .. })));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 

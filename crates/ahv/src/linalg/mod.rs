@@ -61,16 +61,23 @@ fn from_faer(a: faer::MatRef<'_, f64>) -> DMatrix<f64> {
     DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
 }
 
-/// The first non-finite entry of `values`, as an [`Error::OutOfRange`] naming `quantity`.
+/// Largest entry magnitude the dense routines take: beyond it products of two entries (a
+/// Schur step, a balancing scale, a Riccati term) overflow, and an eigenvalue of 1.8e308
+/// came out as `inf` from an `Ok`.
+pub const MAX_ENTRY: f64 = 1e150;
+
+/// The first entry of `values` that is not finite or is beyond ±[`MAX_ENTRY`], as an
+/// [`Error::OutOfRange`] naming `quantity`.
 fn check_finite<'a>(
     quantity: &'static str,
     values: impl IntoIterator<Item = &'a f64>,
 ) -> Result<()> {
-    match values.into_iter().find(|v| !v.is_finite()) {
+    // A NaN fails the comparison too.
+    match values.into_iter().find(|v| !(v.abs() <= MAX_ENTRY)) {
         Some(&value) => Err(Error::OutOfRange {
             quantity,
             value,
-            limit: Limit::Finite,
+            limit: Limit::Within(-MAX_ENTRY, MAX_ENTRY),
         }),
         None => Ok(()),
     }
