@@ -72,8 +72,10 @@ fn check_finite<'a>(
     quantity: &'static str,
     values: impl IntoIterator<Item = &'a f64>,
 ) -> Result<()> {
-    // A NaN fails the comparison too.
-    match values.into_iter().find(|v| !(v.abs() <= MAX_ENTRY)) {
+    match values
+        .into_iter()
+        .find(|v| v.is_nan() || v.abs() > MAX_ENTRY)
+    {
         Some(&value) => Err(Error::OutOfRange {
             quantity,
             value,
