@@ -293,23 +293,20 @@ fn vertex_sensitivities(
         return Ok(());
     }
     if args.csv {
-        println!("parameter,dCL,dCD,dCm,dCA,dCN");
-    } else {
-        println!(
-            "Mach {} at α = {}°, inviscid: CL = {:.6}, CD = {:.6}, Cm = {:.6}\n\
-             derivatives per unit of each parameter\n{:<24} {:>13} {:>13} {:>13} {:>13} {:>13}",
-            machs[0], alphas[0], r.cl, r.cd, r.cm, "parameter", "dCL", "dCD", "dCm", "dCA", "dCN"
-        );
+        print!("{}", ahv::study::sensitivity::mesh::to_csv(&r));
+        return Ok(());
     }
+    println!(
+        "Mach {} at α = {}°, inviscid: CL = {:.6}, CD = {:.6}, Cm = {:.6}\n\
+         derivatives per unit of each parameter\n{:<24} {:>13} {:>13} {:>13} {:>13} {:>13}",
+        machs[0], alphas[0], r.cl, r.cd, r.cm, "parameter", "dCL", "dCD", "dCm", "dCA", "dCN"
+    );
     for p in &r.parameters {
-        let v = [p.cl, p.cd, p.cm, p.ca, p.cn];
-        if args.csv {
-            let cells: Vec<String> = v.iter().map(|x| x.to_string()).collect();
-            println!("{},{}", p.name, cells.join(","));
-        } else {
-            let cells: Vec<String> = v.iter().map(|x| format!("{x:>13.6e}")).collect();
-            println!("{:<24} {}", p.name, cells.join(" "));
-        }
+        let cells: Vec<String> = [p.cl, p.cd, p.cm, p.ca, p.cn]
+            .iter()
+            .map(|x| format!("{x:>13.6e}"))
+            .collect();
+        println!("{:<24} {}", p.name, cells.join(" "));
     }
     Ok(())
 }

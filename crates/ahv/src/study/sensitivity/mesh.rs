@@ -291,6 +291,16 @@ impl MeshSensitivityRequest {
     }
 }
 
+/// The rows as CSV: `parameter,dCL,dCD,dCm,dCA,dCN` (`ahv aero --mesh … --vertex-sensitivities
+/// … --csv`; the names are from a safe alphabet, so no quoting is needed).
+pub fn to_csv(s: &MeshSensitivity) -> String {
+    let mut out = String::from("parameter,dCL,dCD,dCm,dCA,dCN\n");
+    for p in &s.parameters {
+        out += &format!("{},{},{},{},{},{}\n", p.name, p.cl, p.cd, p.cm, p.ca, p.cn);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -358,6 +368,12 @@ mod tests {
             r.cl
         );
         assert!((p.cd - 2.0 * r.cd).abs() < 1e-12 * r.cd.abs().max(1e-3));
+        let csv = to_csv(&r);
+        assert_eq!(csv.lines().count(), 2);
+        assert!(
+            csv.starts_with("parameter,dCL,dCD,dCm,dCA,dCN\ns,"),
+            "{csv}"
+        );
         // The moment about the origin scales as s³.
         assert!((p.cm - 3.0 * r.cm).abs() < 1e-12 * r.cm.abs().max(1e-3));
         for (text, says) in [
