@@ -150,7 +150,7 @@ fn aero(c: &mut Criterion) {
 /// dual pass, the mass model's, seven tangent passes of the kernel) in ≤ 20× one inviscid
 /// evaluation of the same vehicle (`kernel, one condition` above).
 fn sensitivity(c: &mut Criterion) {
-    use ahv::study::sensitivity::GeometricSensitivityRequest;
+    use ahv::study::sensitivity::{GeometricSensitivityRequest, VehicleTangents};
     let d = Description::default_vehicle();
     let mut group = c.benchmark_group("sensitivity");
     group.sample_size(20);
@@ -172,7 +172,19 @@ fn sensitivity(c: &mut Criterion) {
             ),
             |b| b.iter(|| request.run(black_box(&d))),
         );
+        // The per-condition part: the vehicle's derivatives built once beforehand.
+        let tangents = VehicleTangents::new(&d, &[]).expect("valid");
+        group.bench_function(
+            format!(
+                "geometric, all parameters, one condition given the tangents, {}",
+                if viscous { "viscous" } else { "inviscid" }
+            ),
+            |b| b.iter(|| request.run_with(black_box(&tangents))),
+        );
     }
+    group.bench_function("vehicle tangents, all parameters (per vehicle)", |b| {
+        b.iter(|| VehicleTangents::new(black_box(&d), &[]))
+    });
     for viscous in [false, true] {
         let request = ahv::study::sensitivity::trim::TrimSensitivityRequest {
             mach: 8.0,

@@ -757,6 +757,39 @@ impl AeroModel {
         Ok(Some((k, modal, tangents)))
     }
 
+    /// The gradient of every panel's F_x, F_z and M_y with respect to its own geometry at
+    /// `c` (no panel velocities), with skin friction at a fixed wall under `viscous`: the
+    /// reverse form of a geometric tangent pass ([`kernel::Gradient::along`]). `None` with
+    /// a radiative-equilibrium wall.
+    ///
+    /// # Errors
+    /// A condition or freestream outside the methods' validity.
+    pub(crate) fn geometric_gradient(
+        &self,
+        c: &FlowCondition<f64>,
+        viscous: Option<(
+            &crate::thermal::Freestream<f64>,
+            &crate::thermal::ThermalModel,
+        )>,
+    ) -> Result<Option<kernel::Gradient>> {
+        check_condition(c)?;
+        let terms = match viscous {
+            Some((fs, thermal)) => {
+                check_freestream(fs)?;
+                Some(kernel::Viscous::new(self.gas, *fs, thermal))
+            }
+            None => None,
+        };
+        Ok(kernel::adjoint_gradient(
+            &self.batch,
+            self.gas,
+            c,
+            self.reference.moment,
+            self.hinge,
+            terms.as_ref(),
+        ))
+    }
+
     /// A panel tangent of this model's mesh in the kernel's order, for [`kernel::Seeds`].
     pub(crate) fn batch_tangent(
         &self,

@@ -90,9 +90,11 @@ impl<'a> Viscous<'a> {
 }
 
 impl<L: Lane> Terms<'_, L> {
-    /// The freestream Mach number and pressure.
-    pub(super) fn mach_pressure(&self) -> (L, L) {
-        (self.mach, self.pressure)
+    /// ρ_e V_e²/(γ p∞ M∞²): the edge's dynamic pressure over q∞, so that τ/q∞ = C_f,e
+    /// times it.
+    #[inline(always)]
+    pub(super) fn q_ratio(&self, e: &Edge<L>) -> L {
+        e.density * e.velocity * e.velocity / (self.pressure * self.mach * self.mach * self.gamma)
     }
 
     /// Edge state of panels with impact angle `d` and pressure coefficient `cp`

@@ -10,9 +10,12 @@
 //! returns the exact derivatives along up to four directions ([`Seeds`]) as well. Unit tests
 //! keep it equal to the generic path to 1e-12 and its derivatives to dual numbers to 1e-10.
 
+mod adjoint;
 mod friction;
 mod lane;
 mod shock;
+
+pub(crate) use adjoint::{Gradient, gradient as adjoint_gradient};
 
 pub(crate) use friction::Viscous;
 
@@ -400,6 +403,38 @@ fn tangent_wedge<L: Lane>(s2: L, d: L, t: &MachTerms<L>) -> L {
     L::select(attached, wedge + (newtonian - wedge) * w, newtonian)
 }
 
+/// Cp of four panels of group `grp` at sin δ = `si`, and δ where a law or the boundary
+/// layer (`friction`) needs it (else `si` again). A side is evaluated only if a lane is on
+/// it: most groups of four lie wholly on one side.
+#[inline(always)]
+fn pressure_coefficient<I: Lane>(
+    grp: &Group,
+    si: I,
+    friction: bool,
+    t: &MachTerms<I>,
+    gas: Gas,
+) -> (I, I) {
+    let sv = si.v();
+    let (any_w, any_l) = (sv.simd_gt(splat(0.0)).any(), sv.simd_lt(splat(0.0)).any());
+    let needs_delta =
+        friction || (any_w && uses_angle(grp.windward)) || (any_l && uses_angle(grp.leeward));
+    let d = if needs_delta { si.asin() } else { si };
+    let w = if any_w {
+        windward(grp.windward, grp.k, si, d, t, gas)
+    } else {
+        k(0.0)
+    };
+    let l = if any_l {
+        leeward(grp.leeward, grp.k, si, d, t, gas)
+    } else {
+        k(0.0)
+    };
+    let cp = I::select(sv.simd_ge(splat(0.0)), w, l);
+    // δ = 0 exactly is 0 on both sides; the masks above give exactly that.
+    let cp = I::select(sv.simd_eq(splat(0.0)), k(0.0), cp);
+    (join_near_zero(grp, si, cp, t), d)
+}
+
 /// A scalar law `f(δ, M)` lane by lane, with its slopes from dual numbers when `L` carries
 /// derivatives (in δ, and in M where the directions move the Mach number).
 fn lanes<L: Lane>(
@@ -576,29 +611,9 @@ pub(crate) fn integrate<L: Lane>(
             let s = -(nx * vx + ny * vy + nz * vz);
             let s = s.max(k(-1.0)).min(k(1.0));
             let sv = s.v();
-            // Evaluate a side only if a lane is on it, and δ only if its method (or the
-            // boundary layer) needs it: most groups of four lie wholly on one side.
-            let (any_w, any_l) = (sv.simd_gt(splat(0.0)).any(), sv.simd_lt(splat(0.0)).any());
-            let needs_delta = friction.is_some()
-                || (any_w && uses_angle(grp.windward))
-                || (any_l && uses_angle(grp.leeward));
             // The physics is a function of sin δ alone ([`Lane::Inner`]).
             let si = L::inner(s);
-            let d = if needs_delta { si.asin() } else { si };
-            let w = if any_w {
-                windward(grp.windward, grp.k, si, d, &t, gas)
-            } else {
-                k(0.0)
-            };
-            let l = if any_l {
-                leeward(grp.leeward, grp.k, si, d, &t, gas)
-            } else {
-                k(0.0)
-            };
-            let cp_i = <L::Inner as Lane>::select(sv.simd_ge(splat(0.0)), w, l);
-            // δ = 0 exactly is 0 on both sides; the masks above give exactly that.
-            let cp_i = <L::Inner as Lane>::select(sv.simd_eq(splat(0.0)), k(0.0), cp_i);
-            let cp_i = join_near_zero(grp, si, cp_i, &t);
+            let (cp_i, d) = pressure_coefficient(grp, si, friction.is_some(), &t, gas);
             let cp = L::lift(cp_i, s);
             if grp.windward == PressureMethod::TangentWedge {
                 let live = area.simd_gt(splat(0.0));
@@ -643,11 +658,8 @@ pub(crate) fn integrate<L: Lane>(
                 let vn = vx * nx + vy * ny + vz * nz;
                 let (tx, ty, tz) = (vx - nx * vn, vy - ny * vn, vz - nz * vn);
                 let norm = (tx * tx + ty * ty + tz * tz).sqrt();
-                let (mach, pressure) = v.mach_pressure();
-                let q_ratio = edge.density * edge.velocity * edge.velocity
-                    / (pressure * mach * mach * gas.gamma());
                 // τ/q∞ = C_f,e ρ_e V_e²/(γ p∞ M²), a function of sin δ.
-                let shear = L::lift(cf * q_ratio, s);
+                let shear = L::lift(cf * v.q_ratio(&edge), s);
                 let scale = L::select(
                     norm.v().simd_lt(splat(1e-12)),
                     k(0.0),

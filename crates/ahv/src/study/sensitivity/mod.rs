@@ -131,6 +131,42 @@ pub struct GeometricSensitivity {
     pub parameters: Vec<CoefficientSensitivity>,
 }
 
+/// A vehicle with its exact derivatives with respect to its parameters — the geometry's
+/// ([`Geometry::tangents_of`]) in the panel kernel's order and the c.g.'s from the mass
+/// model — built once, for the coefficients' sensitivities at any number of conditions
+/// ([`GeometricSensitivityRequest::run_with`]).
+pub struct VehicleTangents {
+    description: Description,
+    geometry: Geometry,
+    model: AeroModel,
+    seeded: Seeded,
+}
+
+impl VehicleTangents {
+    /// The derivatives of `d` with respect to `keys` ([`Parameter::key`]; empty for all of
+    /// [`PARAMETERS`]).
+    ///
+    /// # Errors
+    /// An invalid description, an unknown or repeated key.
+    pub fn new(d: &Description, keys: &[String]) -> Result<VehicleTangents> {
+        let keys = resolve(keys)?;
+        let geometry = Geometry::new(d)?;
+        let model = AeroModel::new(&geometry, d);
+        let seeded = Seeded::new(d, &geometry, &model, &keys)?;
+        Ok(VehicleTangents {
+            description: d.clone(),
+            geometry,
+            model,
+            seeded,
+        })
+    }
+
+    /// The parameters, in order.
+    pub fn keys(&self) -> &[&'static str] {
+        &self.seeded.keys
+    }
+}
+
 impl GeometricSensitivityRequest {
     /// The coefficients and their exact derivatives.
     ///
@@ -138,14 +174,39 @@ impl GeometricSensitivityRequest {
     /// An invalid description, an unknown or repeated key; a condition outside the methods'
     /// validity; a wall temperature outside [1, 10⁴] K.
     pub fn run(&self, d: &Description) -> Result<GeometricSensitivity> {
+        self.check()?;
+        self.run_with(&VehicleTangents::new(d, &self.keys)?)
+    }
+
+    fn check(&self) -> Result<()> {
         check(
             "wall temperature (K)",
             self.wall_temperature,
             Limit::Within(1.0, 1e4),
-        )?;
-        let keys = resolve(&self.keys)?;
-        let g = Geometry::new(d)?;
-        let model = AeroModel::new(&g, d);
+        )
+        .map(|_| ())
+    }
+
+    /// [`GeometricSensitivityRequest::run`] on a vehicle's derivatives built beforehand: the
+    /// per-condition part alone.
+    ///
+    /// # Errors
+    /// As [`GeometricSensitivityRequest::run`]; [`Error::Unsupported`] when the request
+    /// names parameters other than the tangents' (empty `keys` take the tangents').
+    pub fn run_with(&self, tangents: &VehicleTangents) -> Result<GeometricSensitivity> {
+        self.check()?;
+        if !self.keys.is_empty() && resolve(&self.keys)? != tangents.seeded.keys {
+            return Err(Error::Unsupported {
+                what: "a sensitivity request whose parameters differ from its tangents'",
+            });
+        }
+        let VehicleTangents {
+            description: d,
+            geometry: g,
+            model,
+            seeded,
+        } = tangents;
+        let keys = &seeded.keys;
         let air = us76(self.altitude)?;
         let mut c = FlowCondition::new(self.mach, self.alpha, self.elevator);
         c.speed = self.mach * air.speed_of_sound;
@@ -156,12 +217,11 @@ impl GeometricSensitivityRequest {
         };
         let thermal = ThermalModel::from_description(d)?.with_fixed_wall(self.wall_temperature);
         let viscous = self.viscous.then_some((&fs, &thermal));
-        let seeded = Seeded::new(d, &g, &model, &keys)?;
-        let (k, dk) = seeded.coefficients(&model, &c, viscous)?;
+        let (k, dk) = seeded.coefficients(model, &c, viscous)?;
         // C_T: the engine at this condition, and in dual numbers along each parameter.
         let thrust = match self.fer {
             Some(fer) => {
-                let engine = crate::propulsion::Engine::new(&g, d);
+                let engine = crate::propulsion::Engine::new(g, d);
                 let at = |e: &crate::propulsion::Engine<num_dual::Dual64>| {
                     let cst = num_dual::Dual64::from;
                     e.evaluate(
@@ -190,7 +250,7 @@ impl GeometricSensitivityRequest {
                     .map(|(&key, t)| match t {
                         Ok(t) => {
                             let seed = crate::parameters::Along { key: Some(key) };
-                            at(&trim::seeded_engine(&g, &engine, t, d, &seed)).map(|x| Some(x.eps))
+                            at(&trim::seeded_engine(g, &engine, t, d, &seed)).map(|x| Some(x.eps))
                         }
                         Err(_) => Ok(None),
                     })
@@ -342,10 +402,85 @@ impl Seeded {
         seeds.moment[j] = [self.cg[i].0, 0.0, self.cg[i].1];
     }
 
-    /// The coefficients at `c` and their derivatives with respect to every key, four a
-    /// kernel pass (a parameter whose mesh derivative does not exist rides along with zero
-    /// seeds); the reference area and chord enter as `∂C/∂S = −C/S`, `∂C_m/∂c̄ = −C_m/c̄`.
+    /// The coefficients at `c` and their derivatives with respect to every key: one reverse
+    /// pass of the kernel ([`AeroModel::geometric_gradient`]) and a dot product per key with
+    /// its panel tangent (a parameter whose mesh derivative does not exist keeps only its
+    /// c.g.'s); the reference area and chord enter as `∂C/∂S = −C/S`, `∂C_m/∂c̄ = −C_m/c̄`.
+    ///
+    /// # Errors
+    /// A condition outside the methods' validity; [`Error::Unsupported`] with a radiative
+    /// wall.
     pub(crate) fn coefficients(
+        &self,
+        model: &AeroModel,
+        c: &FlowCondition<f64>,
+        viscous: Option<(&Freestream<f64>, &ThermalModel)>,
+    ) -> Result<(crate::aero::Coefficients<f64>, Vec<CoefficientTangent>)> {
+        let gradient = model
+            .geometric_gradient(c, viscous)?
+            .ok_or(Error::Unsupported {
+                what: "a geometric sensitivity with a radiative wall",
+            })?;
+        let k = match viscous {
+            Some((fs, thermal)) => model.evaluate_viscous(c, fs, thermal, None, &[])?.0,
+            None => model.evaluate(c, None)?,
+        };
+        let directions: Vec<_> = (0..self.keys.len())
+            .map(|i| {
+                let (hinge, moved) = match (&self.tangents[i], &self.batch[i]) {
+                    (Ok(t), Some(b)) => (t.hinge, Some(b)),
+                    _ => ((0.0, 0.0), None),
+                };
+                (moved, hinge, [self.cg[i].0, 0.0, self.cg[i].1])
+            })
+            .collect();
+        let reference = model.reference();
+        let (s, l) = (reference.area, reference.length);
+        let (sa, ca) = c.alpha.sin_cos();
+        let out = self
+            .keys
+            .iter()
+            .zip(gradient.along(&directions))
+            .map(|(key, [fx, fz, my])| {
+                let (fa, fn_) = (fx / s, fz / s);
+                match *key {
+                    "reference.area" => CoefficientTangent {
+                        cl: -k.cl / s,
+                        cd: -k.cd / s,
+                        cm: -k.cm / s,
+                        ca: -k.ca / s,
+                        cn: -k.cn / s,
+                    },
+                    key => CoefficientTangent {
+                        cl: fn_ * ca - fa * sa,
+                        cd: fn_ * sa + fa * ca,
+                        cm: if key == "reference.chord" {
+                            -k.cm / l
+                        } else {
+                            my / (s * l)
+                        },
+                        ca: fa,
+                        cn: fn_,
+                    },
+                }
+            })
+            .collect::<Vec<_>>();
+        if out
+            .iter()
+            .any(|t| !(t.cl.is_finite() && t.cd.is_finite() && t.cm.is_finite()))
+        {
+            return Err(Error::NonFinite {
+                quantity: "exact derivative",
+            });
+        }
+        Ok((k, out))
+    }
+
+    /// [`Seeded::coefficients`] by forward tangent passes of the kernel, four keys a pass
+    /// (a parameter whose mesh derivative does not exist rides along with zero seeds): the
+    /// tests' reference for the reverse form.
+    #[cfg(test)]
+    pub(crate) fn coefficients_forward(
         &self,
         model: &AeroModel,
         c: &FlowCondition<f64>,
@@ -425,6 +560,64 @@ fn cg_tangents(d: &Description, keys: &[&'static str]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reverse form (one gradient pass, a dot product per parameter) against the
+    /// kernel's forward tangent passes, which the central-difference test below checks:
+    /// every parameter, inviscid and viscous, elevator deflected, with and without sideslip,
+    /// to 1e-12 of each coefficient's largest |p ∂C/∂p| (rounding only).
+    #[test]
+    fn reverse_form_equals_the_forward_tangent_passes() {
+        let d = Description::default_vehicle();
+        let g = Geometry::new(&d).unwrap();
+        let model = AeroModel::new(&g, &d);
+        let keys: Vec<&'static str> = PARAMETERS.iter().map(|p| p.key).collect();
+        let seeded = Seeded::new(&d, &g, &model, &keys).unwrap();
+        let air = us76(25_000.0).unwrap();
+        let fs = Freestream {
+            mach: 8.0,
+            pressure: air.pressure,
+            temperature: air.temperature,
+        };
+        let thermal = ThermalModel::from_description(&d)
+            .unwrap()
+            .with_fixed_wall(310.15);
+        for viscous in [false, true] {
+            for (alpha, elevator, sideslip) in [(2.0, 5.0, 0.0), (-3.0, -8.0, 2.0), (6.0, 0.0, 0.0)]
+            {
+                let f = f64::to_radians;
+                let mut c = FlowCondition::new(8.0, f(alpha), f(elevator));
+                c.sideslip = f(sideslip);
+                c.speed = 8.0 * air.speed_of_sound;
+                let v = viscous.then_some((&fs, &thermal));
+                let (k, reverse) = seeded.coefficients(&model, &c, v).unwrap();
+                let (k0, forward) = seeded.coefficients_forward(&model, &c, v).unwrap();
+                assert!((k.cl - k0.cl).abs() <= 1e-12 * k0.cl.abs().max(1e-3));
+                let value = |i: usize| Parameter::lookup(keys[i]).unwrap().get(&d).abs().max(1e-2);
+                type Of = fn(&CoefficientTangent) -> f64;
+                let of: [(&str, Of); 5] = [
+                    ("CL", |t| t.cl),
+                    ("CD", |t| t.cd),
+                    ("Cm", |t| t.cm),
+                    ("CA", |t| t.ca),
+                    ("CN", |t| t.cn),
+                ];
+                for (name, q) in of {
+                    let scale = (0..keys.len())
+                        .map(|i| (q(&forward[i]) * value(i)).abs())
+                        .fold(0.0, f64::max);
+                    for i in 0..keys.len() {
+                        let (r, fw) = (q(&reverse[i]), q(&forward[i]));
+                        assert!(
+                            ((r - fw) * value(i)).abs() <= 1e-12 * scale,
+                            "viscous {viscous}, α {alpha}, δe {elevator}, β {sideslip}: \
+                             d{name}/d {}: reverse {r:e}, forward {fw:e}",
+                            keys[i]
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     /// The issue's check: central differences of full re-meshes (geometry, mass, panel model
     /// rebuilt) of C_L, C_D, C_m, inviscid and viscous, at Mach 8 with the elevator deflected,
