@@ -1,7 +1,5 @@
 //! Triangle surface mesh with per-panel data in struct-of-arrays form.
 
-use std::collections::HashMap;
-
 use serde::Serialize;
 
 /// What part of the vehicle a panel belongs to.
@@ -260,10 +258,11 @@ impl Mesh {
 }
 
 /// Merges vertices with bit-identical coordinates (−0 and +0 are the same), so that
-/// surfaces built piece by piece share their edges.
+/// surfaces built piece by piece share their edges. Only looked up, never iterated: the
+/// fast non-cryptographic hash cannot change the mesh.
 #[derive(Debug, Default)]
 pub(crate) struct Welder {
-    index: HashMap<[u64; 3], u32>,
+    index: rustc_hash::FxHashMap<[u64; 3], u32>,
     pub(crate) vertices: Vec<[f64; 3]>,
 }
 

@@ -12,7 +12,7 @@
 
 use serde::Serialize;
 
-use crate::aero::{AeroModel, FlowCondition, kernel};
+use crate::aero::{AeroModel, FlowCondition};
 use crate::error::{Error, Limit, Result, check};
 use crate::geometry::Mesh;
 
@@ -248,38 +248,32 @@ impl MeshSensitivityRequest {
             .iter()
             .map(|dv| model.batch_tangent(&mesh.panel_tangent(dv)?))
             .collect::<Result<Vec<_>>>()?;
-        let mut parameters = Vec::with_capacity(batches.len());
-        let mut base = None;
-        for (chunk, names) in batches
-            .chunks(kernel::N)
-            .zip(s.parameters.chunks(kernel::N))
-        {
-            let mut seeds = kernel::Seeds::default();
-            for (j, b) in chunk.iter().enumerate() {
-                seeds.geometry[j] = Some(b);
-            }
-            let (k, _, dk) =
-                model
-                    .evaluate_tangent(&c, None, None, &[], &seeds)?
-                    .ok_or(Error::Unsupported {
-                        what: "a mesh sensitivity the kernel cannot take",
-                    })?;
-            for (name, t) in names.iter().zip(dk) {
-                parameters.push(MeshParameterSensitivity {
-                    name: name.clone(),
-                    cl: t.cl,
-                    cd: t.cd,
-                    cm: t.cm,
-                    ca: t.ca,
-                    cn: t.cn,
-                });
-            }
-            base = Some(k);
-        }
-        let k = match base {
-            Some(k) => k,
-            None => model.evaluate(&c, None)?,
-        };
+        // The reverse form: one gradient pass, a dot product per parameter (the reference
+        // and the moment point are the file's, fixed).
+        let gradient = model
+            .geometric_gradient(&c, None)?
+            .ok_or(Error::Unsupported {
+                what: "a mesh sensitivity the kernel cannot take",
+            })?;
+        let directions: Vec<_> = batches
+            .iter()
+            .map(|b| (Some(b), (0.0, 0.0), [0.0; 3]))
+            .collect();
+        let tangents = super::coefficient_tangents(model, &c, &gradient.along(&directions))?;
+        let parameters = s
+            .parameters
+            .iter()
+            .zip(tangents)
+            .map(|(name, t)| MeshParameterSensitivity {
+                name: name.clone(),
+                cl: t.cl,
+                cd: t.cd,
+                cm: t.cm,
+                ca: t.ca,
+                cn: t.cn,
+            })
+            .collect();
+        let k = model.evaluate(&c, None)?;
         Ok(MeshSensitivity {
             cl: k.cl,
             cd: k.cd,

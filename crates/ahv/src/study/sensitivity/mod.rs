@@ -436,43 +436,26 @@ impl Seeded {
             .collect();
         let reference = model.reference();
         let (s, l) = (reference.area, reference.length);
-        let (sa, ca) = c.alpha.sin_cos();
         let out = self
             .keys
             .iter()
-            .zip(gradient.along(&directions))
-            .map(|(key, [fx, fz, my])| {
-                let (fa, fn_) = (fx / s, fz / s);
-                match *key {
-                    "reference.area" => CoefficientTangent {
-                        cl: -k.cl / s,
-                        cd: -k.cd / s,
-                        cm: -k.cm / s,
-                        ca: -k.ca / s,
-                        cn: -k.cn / s,
-                    },
-                    key => CoefficientTangent {
-                        cl: fn_ * ca - fa * sa,
-                        cd: fn_ * sa + fa * ca,
-                        cm: if key == "reference.chord" {
-                            -k.cm / l
-                        } else {
-                            my / (s * l)
-                        },
-                        ca: fa,
-                        cn: fn_,
-                    },
-                }
+            .zip(coefficient_tangents(
+                model,
+                c,
+                &gradient.along(&directions),
+            )?)
+            .map(|(key, t)| match *key {
+                "reference.area" => CoefficientTangent {
+                    cl: -k.cl / s,
+                    cd: -k.cd / s,
+                    cm: -k.cm / s,
+                    ca: -k.ca / s,
+                    cn: -k.cn / s,
+                },
+                "reference.chord" => CoefficientTangent { cm: -k.cm / l, ..t },
+                _ => t,
             })
-            .collect::<Vec<_>>();
-        if out
-            .iter()
-            .any(|t| !(t.cl.is_finite() && t.cd.is_finite() && t.cm.is_finite()))
-        {
-            return Err(Error::NonFinite {
-                quantity: "exact derivative",
-            });
-        }
+            .collect();
         Ok((k, out))
     }
 
@@ -543,6 +526,41 @@ pub(crate) struct CoefficientTangent {
     pub(crate) cm: f64,
     pub(crate) ca: f64,
     pub(crate) cn: f64,
+}
+
+/// The coefficients' derivatives from the body-axis d(F_x, F_z, M_y) (per unit dynamic
+/// pressure) at α of `c`, normalised by `model`'s reference (fixed).
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite derivative (a defect).
+pub(crate) fn coefficient_tangents(
+    model: &AeroModel,
+    c: &FlowCondition<f64>,
+    forces: &[[f64; 3]],
+) -> Result<Vec<CoefficientTangent>> {
+    let reference = model.reference();
+    let (s, l) = (reference.area, reference.length);
+    let (sa, ca) = c.alpha.sin_cos();
+    forces
+        .iter()
+        .map(|&[fx, fz, my]| {
+            let (fa, fn_) = (fx / s, fz / s);
+            let t = CoefficientTangent {
+                cl: fn_ * ca - fa * sa,
+                cd: fn_ * sa + fa * ca,
+                cm: my / (s * l),
+                ca: fa,
+                cn: fn_,
+            };
+            if [t.cl, t.cd, t.cm].iter().all(|x| x.is_finite()) {
+                Ok(t)
+            } else {
+                Err(Error::NonFinite {
+                    quantity: "exact derivative",
+                })
+            }
+        })
+        .collect()
 }
 
 /// d(x_cg, z_cg)/dp for each key, from the mass model in dual numbers.
