@@ -146,9 +146,10 @@ fn aero(c: &mut Criterion) {
     group.finish();
 }
 
-/// Issue goal: every geometric sensitivity at one condition (27 parameters: the geometry's
-/// dual pass, the mass model's, seven tangent passes of the kernel) in ≤ 20× one inviscid
-/// evaluation of the same vehicle (`kernel, one condition` above).
+/// Issue goal: every geometric sensitivity at one condition (27 parameters) in ≤ 20× one
+/// inviscid evaluation of the same vehicle (`kernel, one condition` above). Measured cold
+/// (the geometry's and mass model's dual passes included) and per condition given the
+/// vehicle's tangents (the kernel's gradient pass and a dot product per parameter).
 fn sensitivity(c: &mut Criterion) {
     use ahv::study::sensitivity::{GeometricSensitivityRequest, VehicleTangents};
     let d = Description::default_vehicle();
