@@ -22,12 +22,7 @@ pub fn was_read(path: &Path) -> bool {
 /// # Errors
 /// Bad input (exit 2) naming the file: missing, not a regular file, unreadable, too large.
 pub fn read(path: &Path, what: &str, limit: u64) -> anyhow::Result<Vec<u8>> {
-    let bad = |m: String| {
-        crate::bad_input(anyhow::anyhow!(
-            "cannot read {what} '{}': {m}",
-            path.display()
-        ))
-    };
+    let bad = |m: String| anyhow::anyhow!("cannot read {what} '{}': {m}", path.display());
     let meta = std::fs::metadata(path).map_err(|e| bad(e.to_string()))?;
     if !meta.is_file() {
         return Err(bad("not a regular file".to_string()));
@@ -57,10 +52,10 @@ pub fn read(path: &Path, what: &str, limit: u64) -> anyhow::Result<Vec<u8>> {
 /// As [`read`]; a file that is not UTF-8.
 pub fn read_text(path: &Path, what: &str, limit: u64) -> anyhow::Result<String> {
     String::from_utf8(read(path, what, limit)?).map_err(|e| {
-        crate::bad_input(anyhow::anyhow!(
+        anyhow::anyhow!(
             "cannot read {what} '{}': not UTF-8 text (byte {})",
             path.display(),
             e.utf8_error().valid_up_to()
-        ))
+        )
     })
 }

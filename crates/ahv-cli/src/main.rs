@@ -1,95 +1,6 @@
-//! `ahv`: the command-line face of the ahv library.
-//!
-//! Angles on the command line are degrees and altitudes metres; the library works in SI
-//! and radians. Exit codes: 0 success, 2 bad input (flags or values outside a method's
-//! validity), 1 any other failure.
-
-mod args;
-mod commands;
-mod input;
-mod output;
-mod progress;
+//! `ahv`: the command-line face of the ahv library ([`ahv_cli::run`] does the work).
 
 use std::process::ExitCode;
-
-use clap::{Parser, Subcommand};
-
-/// Control-oriented multi-field model of an air-breathing hypersonic vehicle.
-///
-/// Angles are in degrees and altitudes in metres on the command line; every command has
-/// --json output with unit-suffixed field names.
-#[derive(Debug, Parser)]
-#[command(name = "ahv", version)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Debug, Subcommand)]
-enum Command {
-    /// The paper's whole study for a vehicle: DIR/index.html (self-contained) and DIR/data/
-    Report(commands::report::ReportArgs),
-    /// U.S. Standard Atmosphere 1976 (0–86 km): T, p, ρ, a, μ, ν
-    Atmosphere(commands::atmosphere::AtmosphereArgs),
-    /// Inviscid aerodynamic coefficients (CL, CD, Cm, CA, CN) at a condition or a sweep
-    Aero(Box<commands::aero::AeroArgs>),
-    /// Free–free beam modes of the fuselage: λ, β, ω at a structural temperature
-    Structure(commands::structure::StructureArgs),
-    /// Scramjet stations 0–10, thrust, CT, mass flow, Isp and status at one condition
-    Engine(commands::engine::EngineArgs),
-    /// Time response of the coupled vehicle (RK4 or Dormand–Prince), CSV/JSON/SVG
-    Simulate(Box<commands::simulate::SimulateArgs>),
-    /// Steady level cruise: trim α, δe, δT and the static modes at a Mach and altitude
-    Trim(commands::trim::TrimArgs),
-    /// Flexible poles against Mach (rigid states frozen) and the structural divergence Mach
-    Divergence(commands::divergence::DivergenceArgs),
-    /// C_T response to a bending disturbance at several Mach numbers and temperatures (Fig. 7)
-    Response(commands::response::ResponseArgs),
-    /// Trims over Mach and altitude: CSV and the paper's Figs. 11–14 (α, δe, δT, L/D)
-    TrimMap(commands::trim_map::MapArgs),
-    /// The scramjet-powered envelope: where the vehicle trims within the engine limits (Fig. 10)
-    Envelope(commands::trim_map::MapArgs),
-    /// CL, CD, CM, CT, CN over a tensor grid (Table 3 by default) and held-out points
-    Database(Box<commands::database::DatabaseArgs>),
-    /// Polynomial fits of a database with term selection, RE (eq. 39) on held-out points
-    Fit(commands::fit::FitArgs),
-    /// State space at a trim: A, B, C, D, named poles, zeros, participation (text, JSON, .m, .py)
-    Linearize(Box<commands::linearize::LinearizeArgs>),
-    /// Poles and δe→γ zeros against altitude or Mach (Figs. 15–16): CSV and SVG
-    PoleZero(Box<commands::linearize::PoleZeroArgs>),
-    /// Mode sensitivity: participation of each state in each pole (Tables 4–5)
-    Sensitivity(Box<commands::linearize::SensitivityArgs>),
-    /// Surface-pressure laws against exact theory: wedges (oblique shock), cones (Taylor–Maccoll)
-    Validate(commands::validate::ValidateArgs),
-    /// Flight control: LQR with integral action at a trim, its margins, the closed loop flown on the nonlinear flexible vehicle
-    #[command(subcommand)]
-    Control(commands::control::ControlCommand),
-    /// The vehicle as an FMI 2.0 co-simulation unit (.fmu) for Simulink, OpenModelica, FMPy
-    Fmu(Box<commands::fmu::FmuArgs>),
-    /// The vehicle description: print the default, check a file
-    #[command(subcommand)]
-    Vehicle(commands::vehicle::VehicleCommand),
-    /// The vehicle's surface mesh: summary, export (STL, VTK, OBJ), three-view
-    #[command(subcommand)]
-    Geometry(commands::geometry::GeometryCommand),
-}
-
-/// Marks an error as the user's input (exit code 2) rather than a failure of ahv.
-#[derive(Debug)]
-pub struct BadInput(anyhow::Error);
-
-impl std::fmt::Display for BadInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{:#}", self.0)
-    }
-}
-
-impl std::error::Error for BadInput {}
-
-/// Wraps an error as bad input.
-pub fn bad_input(e: anyhow::Error) -> anyhow::Error {
-    anyhow::Error::new(BadInput(e))
-}
 
 fn main() -> ExitCode {
     // A closed pipe (`ahv … | head`) ends the program quietly, as for any Unix filter,
@@ -109,63 +20,9 @@ fn main() -> ExitCode {
                 std::process::exit(141);
             }
             eprintln!("error: cannot write to standard output: {why}");
-            std::process::exit(1);
+            std::process::exit(2);
         }
         default_hook(info);
     }));
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help and --version
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            // clap's first paragraph, folded to one line; usage and tips are left to --help.
-            let text = e.render().to_string();
-            let first: Vec<&str> = text
-                .lines()
-                .skip_while(|l| l.trim().is_empty())
-                .take_while(|l| !l.trim().is_empty())
-                .map(str::trim)
-                .collect();
-            eprintln!("{}", first.join(" "));
-            return ExitCode::from(2);
-        }
-    };
-    let result = match &cli.command {
-        Command::Report(args) => commands::report::run(args),
-        Command::Fmu(args) => commands::fmu::run(args),
-        Command::Atmosphere(args) => commands::atmosphere::run(args),
-        Command::Aero(args) => commands::aero::run(args),
-        Command::Structure(args) => commands::structure::run(args),
-        Command::Engine(args) => commands::engine::run(args),
-        Command::Simulate(args) => commands::simulate::run(args),
-        Command::Trim(args) => commands::trim::run(args),
-        Command::Divergence(args) => commands::divergence::run(args),
-        Command::Response(args) => commands::response::run(args),
-        Command::TrimMap(args) => commands::trim_map::run_map(args),
-        Command::Envelope(args) => commands::trim_map::run_envelope(args),
-        Command::Database(args) => commands::database::run(args),
-        Command::Fit(args) => commands::fit::run(args),
-        Command::Linearize(args) => commands::linearize::run(args),
-        Command::PoleZero(args) => commands::linearize::run_pole_zero(args),
-        Command::Sensitivity(args) => commands::linearize::run_sensitivity(args),
-        Command::Validate(args) => commands::validate::run(args),
-        Command::Control(cmd) => commands::control::run(cmd),
-        Command::Vehicle(cmd) => commands::vehicle::run(cmd),
-        Command::Geometry(cmd) => commands::geometry::run(cmd),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            output::remove_empty_outputs();
-            eprintln!("error: {e:#}");
-            if e.downcast_ref::<ahv::Error>().is_some() || e.downcast_ref::<BadInput>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
-        }
-    }
+    ExitCode::from(ahv_cli::run(std::env::args_os()))
 }

@@ -31,16 +31,14 @@ fn target(path: &Path) -> anyhow::Result<Target> {
         return Ok(Target::Stdout);
     }
     if crate::input::was_read(path) {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "cannot write '{}': it is an input of this run",
             path.display()
-        )));
+        ));
     }
     if let Ok(meta) = fs::symlink_metadata(path) {
         let t = meta.file_type();
-        let refuse = |why: &str| {
-            crate::bad_input(anyhow::anyhow!("cannot write '{}': {why}", path.display()))
-        };
+        let refuse = |why: &str| anyhow::anyhow!("cannot write '{}': {why}", path.display());
         if t.is_symlink() {
             return Err(refuse("it is a symbolic link; name the file itself"));
         }
@@ -157,10 +155,10 @@ pub fn output_dir(dir: &Path) -> anyhow::Result<()> {
     if let Ok(meta) = fs::symlink_metadata(dir)
         && !meta.is_dir()
     {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "cannot write into '{}': it is not a folder",
             dir.display()
-        )));
+        ));
     }
     fs::create_dir_all(dir).with_context(|| format!("cannot make the folder '{}'", dir.display()))
 }

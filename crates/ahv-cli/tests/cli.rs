@@ -1242,7 +1242,7 @@ fn hostile_files_and_streams_are_one_line_errors() {
         .stdout(full)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
         err.contains("No space left") && err.trim_end().lines().count() == 1,

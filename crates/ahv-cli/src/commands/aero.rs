@@ -241,16 +241,16 @@ fn vertex_sensitivities(
 ) -> anyhow::Result<()> {
     let (machs, alphas) = (args.mach.values(), args.alpha.values());
     if machs.len() != 1 || alphas.len() != 1 || args.elevator.values() != [0.0] {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "--vertex-sensitivities differentiates at one condition: one --mach and one \
              --alpha, no --elevator"
-        )));
+        ));
     }
     if args.viscous == OnOff::On || args.vtk.is_some() || args.plot.is_some() {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "--vertex-sensitivities is inviscid and prints a table: give --viscous off, and \
              no --vtk or --plot"
-        )));
+        ));
     }
     // The freestream altitude does not enter an inviscid coefficient, but a typed one must be
     // valid; α is checked in the degrees it was typed in.
@@ -258,18 +258,15 @@ fn vertex_sensitivities(
     // The library's limit, ±1.5 rad.
     let limit = 1.5f64.to_degrees();
     if alphas[0].abs() > limit {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "angle of attack = {}° is outside the valid range: must be in [−{limit:.2}°, \
              {limit:.2}°]",
             alphas[0]
-        )));
+        ));
     }
     let bytes = crate::input::read(path, "vertex sensitivities", ahv::io::limits::MESH_FILE)?;
     let text = String::from_utf8(bytes).map_err(|_| {
-        crate::bad_input(anyhow::anyhow!(
-            "vertex sensitivities '{}': not UTF-8 text",
-            path.display()
-        ))
+        anyhow::anyhow!("vertex sensitivities '{}': not UTF-8 text", path.display())
     })?;
     let s = VertexSensitivities::from_csv(&text, &body.mesh)
         .with_context(|| format!("'{}'", path.display()))?;

@@ -24,10 +24,10 @@ impl ModelArgs {
     /// The physics these flags choose for vehicle `d`, assembled with `options`.
     pub fn physics(&self, d: &Description, options: Options) -> anyhow::Result<Physics> {
         if self.model.is_some() && options.modes != 1 {
-            return Err(crate::bad_input(anyhow::anyhow!(
+            return Err(anyhow::anyhow!(
                 "a fitted model has exactly one bending mode (--modes {} given)",
                 options.modes
-            )));
+            ));
         }
         let mut p = match &self.model {
             None => Physics::full(options),

@@ -56,11 +56,11 @@ fn library(args: &FmuArgs) -> anyhow::Result<(PathBuf, Vec<u8>)> {
             .unwrap_or_else(|| PathBuf::from(LIBRARY)),
     };
     if !path.exists() {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "the FMU library '{}' is not there: build it with `cargo build --release -p \
              ahv-fmu` (it lands next to ahv) or pass --library",
             path.display()
-        )));
+        ));
     }
     let bytes = crate::input::read(&path, "FMU library", MAX_LIBRARY_BYTES)?;
     Ok((path, bytes))
@@ -69,10 +69,7 @@ fn library(args: &FmuArgs) -> anyhow::Result<(PathBuf, Vec<u8>)> {
 /// Runs `ahv fmu`.
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     if !(1..=4).contains(&args.modes) {
-        return Err(crate::bad_input(anyhow::anyhow!(
-            "--modes {} must be in 1..=4",
-            args.modes
-        )));
+        return Err(anyhow::anyhow!("--modes {} must be in 1..=4", args.modes));
     }
     let d = args.vehicle.load()?;
     let (path, binary) = library(args)?;
@@ -89,13 +86,11 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         .vehicle
         .name()
         .unwrap_or_else(|| "the embedded default vehicle".to_string());
-    let fmu = ahv_fmu::package(&d, &name, &export, &binary).map_err(|e| {
-        crate::bad_input(match e {
-            ahv_fmu::PackageError::Library(m) => {
-                anyhow::anyhow!("the FMU library '{}': {m}", path.display())
-            }
-            e => anyhow::Error::new(e),
-        })
+    let fmu = ahv_fmu::package(&d, &name, &export, &binary).map_err(|e| match e {
+        ahv_fmu::PackageError::Library(m) => {
+            anyhow::anyhow!("the FMU library '{}': {m}", path.display())
+        }
+        e => anyhow::Error::new(e),
     })?;
     write_atomic(&args.out, &fmu)?;
     eprintln!(

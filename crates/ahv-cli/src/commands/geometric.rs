@@ -31,22 +31,22 @@ pub enum Of {
 pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
     let d = args.point.vehicle.load()?;
     if args.point.model.model.is_some() || args.point.first_mode_hz.is_some() {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "--geometry differentiates the full physics of the vehicle file: --model and \
              --first-mode-hz do not apply"
-        )));
+        ));
     }
     if args.of != Of::Design && (args.step.is_some() || args.min_ratio.is_some()) {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "--step and --min-ratio are the design step's: give --of design"
-        )));
+        ));
     }
     if args.of != Of::Coefficients {
         if args.alpha.is_some() || args.elevator.is_some() || args.fer.is_some() {
-            return Err(crate::bad_input(anyhow::anyhow!(
+            return Err(anyhow::anyhow!(
                 "--of trim, poles and design differentiate at the trim itself: --alpha, \
                  --elevator and --fer do not apply"
-            )));
+            ));
         }
         let request = TrimSensitivityRequest {
             mach: args.mach,
@@ -59,9 +59,9 @@ pub fn run(args: &SensitivityArgs) -> anyhow::Result<()> {
         };
         if args.of == Of::Design {
             if args.csv {
-                return Err(crate::bad_input(anyhow::anyhow!(
+                return Err(anyhow::anyhow!(
                     "--of design prints a table or --json, not --csv"
-                )));
+                ));
             }
             let s = DesignStepRequest {
                 sensitivity: PoleSensitivityRequest { trim: request },

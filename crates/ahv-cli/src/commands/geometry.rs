@@ -85,11 +85,11 @@ pub fn read_mesh(path: &Path, strict: bool) -> anyhow::Result<Mesh> {
     let (mesh, defects) =
         stl::read_stl_checked(&bytes).with_context(|| format!("'{}'", path.display()))?;
     if strict && !defects.is_empty() {
-        return Err(crate::bad_input(anyhow::anyhow!(
+        return Err(anyhow::anyhow!(
             "mesh file '{}': {} (--strict)",
             path.display(),
             defects.join("; ")
-        )));
+        ));
     }
     for d in &defects {
         eprintln!("warning: mesh file '{}': {d}", path.display());

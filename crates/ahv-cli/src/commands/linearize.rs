@@ -92,9 +92,7 @@ impl PointArgs {
                 .with_viscous(self.viscous == OnOff::On),
         )?;
         if let Some(hz) = self.first_mode_hz.filter(|&hz| hz <= 0.0) {
-            return Err(crate::bad_input(anyhow::anyhow!(
-                "--first-mode-hz {hz} must be > 0"
-            )));
+            return Err(anyhow::anyhow!("--first-mode-hz {hz} must be > 0"));
         }
         p.first_mode_hz = self.first_mode_hz;
         p.engine_limits = self.engine_limits == OnOff::On;
@@ -349,14 +347,14 @@ pub fn run_pole_zero(args: &PoleZeroArgs) -> anyhow::Result<()> {
         "altitude" => Swept::Altitude,
         "mach" => Swept::Mach,
         _ => {
-            return Err(crate::bad_input(anyhow::anyhow!(
+            return Err(anyhow::anyhow!(
                 "--sweep takes 'altitude' or 'mach', not '{}'",
                 args.sweep[0]
-            )));
+            ));
         }
     };
-    let range: Sweep = sweep(&args.sweep[1])
-        .map_err(|e| crate::bad_input(anyhow::anyhow!("--sweep {}: {e}", args.sweep[0])))?;
+    let range: Sweep =
+        sweep(&args.sweep[1]).map_err(|e| anyhow::anyhow!("--sweep {}: {e}", args.sweep[0]))?;
     let d = args.point.vehicle.load()?;
     let pz = PoleZeroRequest {
         swept: what,

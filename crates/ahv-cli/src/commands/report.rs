@@ -41,8 +41,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let name = args.vehicle.name();
     let bars = crate::progress::Bars::new(args.json);
     // Refuse a destination that is not an earlier report before the analyses run.
-    ahv_report::report::check_destination(&args.out)
-        .map_err(|e| crate::bad_input(anyhow::Error::new(e)))?;
+    ahv_report::report::check_destination(&args.out)?;
     let report = plan.run(&d, name.as_deref(), &text, &bars)?;
     report
         .write(&args.out)
