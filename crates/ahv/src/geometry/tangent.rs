@@ -16,6 +16,7 @@
 use num_dual::DualSVec64;
 
 use super::loft::Shell;
+use super::profile::BREAK_POINTS;
 use super::{FlowPath, Geometry, Profile, body, elevator, elevators};
 use crate::description::Description;
 use crate::error::{Error, Result};
@@ -97,22 +98,6 @@ impl Geometry {
     }
 }
 
-/// The profile's break points, as [`Profile::break_point_candidates`] lists them.
-const BREAK_POINTS: [&str; 12] = [
-    "the nose",
-    "the cowl lip",
-    "the ramp end",
-    "the nozzle exit",
-    "the afterbody start",
-    "the wing root leading edge",
-    "the wing root ridge",
-    "the wing tip leading edge",
-    "the wing tip ridge",
-    "the wing tip trailing edge",
-    "the wing root trailing edge",
-    "the base",
-];
-
 /// Up to [`CHUNK`] parameters' tangents in one dual pass.
 fn chunk_tangents(
     plain: &Geometry,
@@ -148,7 +133,7 @@ fn chunk_tangents(
                     *slot = Some(format!(
                         "{} and {} coincide at this design and part when {} changes \
                          (only a one-sided derivative exists)",
-                        BREAK_POINTS[i], BREAK_POINTS[k], keys[j]
+                        BREAK_POINTS[i].0, BREAK_POINTS[k].0, keys[j]
                     ));
                 }
             }

@@ -249,3 +249,39 @@ fn panel_estimate_bounds_the_mesh() {
         "{err}"
     );
 }
+
+/// Break points a hair apart are refused, naming the parameter; coinciding ones merge and
+/// well-separated ones mesh closed. Found by the `geometry_closed` fuzz target: a wing
+/// trailing edge 10⁻¹¹ to 10⁻⁷ L behind the nozzle exit left 4 degenerate faces in a mesh
+/// whose file `vehicle check` called valid.
+#[test]
+fn break_points_a_hair_apart_are_refused() {
+    let mut d = Description::default_vehicle();
+    for stations in [20, 60] {
+        d.mesh.stations = stations;
+        for offset in [1e-13, 1e-11, 1e-8, 1e-7, 5e-6, -1e-9] {
+            d.wing.x_te = d.body.x_2e + offset;
+            let err = Geometry::new(&d).expect_err("a sliver").to_string();
+            assert!(
+                err.contains("wing.x_te") && err.contains("the nozzle exit"),
+                "{offset}: {err}"
+            );
+        }
+        for x_te in [d.body.x_2e, d.body.x_2e + 1e-3, 1.0] {
+            d.wing.x_te = x_te;
+            let g = Geometry::new(&d).expect("valid");
+            assert!(
+                g.mesh.check().is_valid(),
+                "x_te {x_te}: {:?}",
+                g.mesh.check()
+            );
+            crate::study::geometry::check(&d).expect("valid");
+        }
+    }
+    for (what, key) in super::profile::BREAK_POINTS {
+        assert!(
+            crate::parameters::Parameter::by_key(key).is_some(),
+            "{what}: {key}"
+        );
+    }
+}

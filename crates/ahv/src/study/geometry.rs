@@ -101,12 +101,30 @@ pub fn summary(mesh: &Mesh, flow_path: Option<&FlowPath>) -> Summary {
 
 /// Every check of a vehicle description: its ranges (done when it was parsed), its
 /// geometric consistency (the outline's pieces fit together, the engine has an inlet and an
-/// exit) and its thermal model's component names — what `ahv vehicle check` runs.
+/// exit), the mesh it generates (closed, outward, every panel finite) and its thermal
+/// model's component names — what `ahv vehicle check` runs.
 ///
 /// # Errors
 /// The first inconsistency, naming the key, its value and the constraint.
 pub fn check(d: &crate::description::Description) -> crate::Result<()> {
-    crate::geometry::Geometry::new(d)?;
+    let g = crate::geometry::Geometry::new(d)?;
+    let c = g.mesh.check();
+    let finite = g.mesh.panels.area.iter().all(|a| a.is_finite());
+    if !(c.is_valid() && finite) {
+        // The description's own checks should have refused the file: a generator defect.
+        return Err(crate::Error::InvalidVehicle {
+            key: "mesh",
+            value: (c.open_edges + c.bad_edges + c.degenerate) as f64,
+            constraint: format!(
+                "a closed, outward surface: {} open edges, {} shared by more than two faces, \
+                 {} degenerate faces, enclosed volume {} m³ (a defect: please report the file)",
+                c.open_edges,
+                c.bad_edges,
+                c.degenerate,
+                crate::error::readable(c.volume),
+            ),
+        });
+    }
     crate::thermal::ThermalModel::from_description(d)?;
     Ok(())
 }
