@@ -135,8 +135,41 @@ where
             output::remove_empty_outputs();
             // Every error exits 2, the user's input or the machine's (a folder that is not
             // there, a full disk): a script tells success from failure, the line says which.
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             2
         }
     }
+}
+
+/// The error's chain in one line, as `{:#}` prints it, with every angle in degrees: the
+/// library checks radians, and every angle on the command line is typed in degrees.
+fn message(e: &anyhow::Error) -> String {
+    e.chain()
+        .map(|cause| match cause.downcast_ref::<ahv::Error>() {
+            Some(&ahv::Error::OutOfRange {
+                quantity,
+                value,
+                limit,
+            }) if quantity.contains("(rad)") => {
+                // To a nanodegree, so that 90° reads back as 90, not 90.00000000000001.
+                let deg = |r: f64| {
+                    let d = r.to_degrees();
+                    if d.abs() < 1e6 {
+                        (d * 1e9).round() / 1e9
+                    } else {
+                        d
+                    }
+                };
+                ahv::Error::OutOfRange {
+                    quantity,
+                    value: deg(value),
+                    limit: limit.map(deg),
+                }
+                .to_string()
+                .replacen("(rad)", "(deg)", 1)
+            }
+            _ => cause.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
 }

@@ -1179,6 +1179,28 @@ fn control_design_gives_a_stable_loop_and_a_riccati_solution_that_checks() {
     assert!(String::from_utf8(out.stderr).unwrap().contains("bogus"));
 }
 
+/// An angle out of a method's range is said in the degrees it was typed in, whichever
+/// command and whichever check refuses it.
+#[test]
+fn angles_are_refused_in_the_degrees_typed() {
+    for (args, needle) in [
+        (
+            vec!["aero", "--mach", "8", "--alpha", "90"],
+            "angle of attack (deg) = 90 is outside the valid range: must be in [-85.94366927, 85.94366927]",
+        ),
+        (
+            vec!["engine", "--mach", "8", "--alpha", "60", "--fer", "0.5"],
+            "angle of attack (deg) = 60 is",
+        ),
+    ] {
+        let err = refused(ahv().args(&args));
+        assert!(
+            err.contains(needle) && !err.contains("rad"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
 /// Files that are not what they claim: devices (endless), oversized files, non-UTF-8 paths;
 /// a full disk on stdout. Each is one line on stderr and a typed exit code, never a panic or
 /// an endless read.

@@ -32,6 +32,19 @@ impl Limit {
             Limit::Finite => value.is_finite(),
         }
     }
+
+    /// The same bound in another unit: `f` applied to its numbers (`f` increasing, e.g.
+    /// radians to degrees for a face that speaks degrees).
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Limit {
+        match self {
+            Limit::AtLeast(min) => Limit::AtLeast(f(min)),
+            Limit::Above(min) => Limit::Above(f(min)),
+            Limit::AtMost(max) => Limit::AtMost(f(max)),
+            Limit::Below(max) => Limit::Below(f(max)),
+            Limit::Within(min, max) => Limit::Within(f(min), f(max)),
+            Limit::Finite => Limit::Finite,
+        }
+    }
 }
 
 impl fmt::Display for Limit {
