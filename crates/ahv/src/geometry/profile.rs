@@ -236,13 +236,12 @@ impl<T: Scalar> Profile<T> {
                     crate::parameters::Parameter::by_key(key).map_or(f64::NAN, |p| p.get(d)),
                     false,
                     &format!(
-                        "such that {} and {} coincide or lie at least {} m apart \
-                         (they are {} m apart: the stations between them would leave \
+                        "such that {} and {} coincide or lie at least {:.3e} m apart \
+                         (they are {gap:.3e} m apart: the stations between them would leave \
                          the mesh open)",
                         BREAK_POINTS[i].0,
                         BREAK_POINTS[k].0,
-                        format!("{:.3e}", MIN_BREAK_POINT_GAP * l),
-                        format!("{gap:.3e}"),
+                        MIN_BREAK_POINT_GAP * l,
                     ),
                 )?;
             }
