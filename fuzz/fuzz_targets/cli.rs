@@ -5,7 +5,8 @@
 //! (`ahv_cli::command`), each with a value drawn from hostile tokens or taken raw from the
 //! input. Commands whose legitimate work runs to minutes (the report, sweeps of trims,
 //! flights, Monte Carlo) are left out: a fuzzer's timeout there would say nothing. Run it
-//! from a scratch folder, since outputs are written where their flags say.
+//! from a scratch folder, since outputs are written where their flags say; each run first
+//! writes the default vehicle there as `vehicle.toml`, one of the tokens.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -82,6 +83,12 @@ fuzz_target!(|data: &[u8]| {
         if args.len() > 24 {
             break;
         }
+    }
+    // The `vehicle.toml` token names a valid file, whatever an earlier run wrote over it.
+    static VEHICLE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    let vehicle = VEHICLE.get_or_init(|| ahv::description::Description::default_vehicle().to_toml());
+    if std::fs::write("vehicle.toml", vehicle).is_err() {
+        return;
     }
     let code = ahv_cli::run(&args);
     assert!(code == 0 || code == 2, "exit {code}: {args:?}");

@@ -3,8 +3,9 @@
 //!
 //! The input moves the default vehicle's 23 lengths and ratios by factors in [1/10, 10]
 //! (two bytes each, log-uniform), may pin a wing or elevator thickness at its smallest
-//! allowed ratio and the trailing edge onto a station break, and picks a coarse mesh (so a
-//! run stays under a millisecond). Raw bit patterns would almost never validate; these do.
+//! allowed ratio, put the trailing edge a hair from or exactly on a station break (or the
+//! root leading edge on the cowl lip), and picks a coarse mesh (so a run stays under a
+//! millisecond). Raw bit patterns would almost never validate; these do.
 #![no_main]
 
 use ahv::description::Description;
@@ -61,11 +62,25 @@ fuzz_target!(|data: &[u8]| {
     if flags & 8 != 0 {
         d.wing.x_te = d.body.x_2e + 1e-11;
     }
-    let sizes = data.get(47..51).unwrap_or(&[0; 4]);
-    d.mesh.stations = 4 + usize::from(sizes[0] % 60);
-    d.mesh.body_span_points = 2 + usize::from(sizes[1] % 12);
-    d.mesh.wing_span_points = 2 + usize::from(sizes[2] % 12);
-    d.mesh.elevator_points = 2 + usize::from(sizes[3] % 10);
+    // Coincidences by design: exact in the file, or to rounding once multiplied out.
+    if flags & 16 != 0 {
+        d.wing.x_te = d.body.x_2e;
+    }
+    if flags & 32 != 0 {
+        d.wing.x_te = 1.0;
+    }
+    if flags & 64 != 0 {
+        // The wing root's leading edge on the cowl lip.
+        d.wing.l_wr = (d.wing.x_te - d.body.x_1e) * d.body.l;
+    }
+    if flags & 128 != 0 {
+        d.body.x_n = d.body.x_2e;
+    }
+    let size = |k: usize, n: u8| usize::from(data.get(47 + k).copied().unwrap_or(0) % n);
+    d.mesh.stations = 4 + size(0, 60);
+    d.mesh.body_span_points = 2 + size(1, 12);
+    d.mesh.wing_span_points = 2 + size(2, 12);
+    d.mesh.elevator_points = 2 + size(3, 10);
     if d.validate().is_err() {
         return;
     }

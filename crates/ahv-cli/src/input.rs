@@ -9,6 +9,14 @@ use std::sync::Mutex;
 /// The files this run has read, canonical: an output may not overwrite one of them.
 static READ: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// Forgets the files read so far: a new run begins ([`crate::run`] may be called again in
+/// one process).
+pub fn begin_run() {
+    if let Ok(mut r) = READ.lock() {
+        r.clear();
+    }
+}
+
 /// Whether `path` is a file this run has read (by its canonical path).
 pub fn was_read(path: &Path) -> bool {
     let Ok(p) = std::fs::canonicalize(path) else {

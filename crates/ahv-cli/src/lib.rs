@@ -86,6 +86,8 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    input::begin_run();
+    output::begin_run();
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
@@ -146,30 +148,51 @@ where
 fn message(e: &anyhow::Error) -> String {
     e.chain()
         .map(|cause| match cause.downcast_ref::<ahv::Error>() {
-            Some(&ahv::Error::OutOfRange {
-                quantity,
-                value,
-                limit,
-            }) if quantity.contains("(rad)") => {
-                // To a nanodegree, so that 90° reads back as 90, not 90.00000000000001.
-                let deg = |r: f64| {
-                    let d = r.to_degrees();
-                    if d.abs() < 1e6 {
-                        (d * 1e9).round() / 1e9
-                    } else {
-                        d
-                    }
-                };
-                ahv::Error::OutOfRange {
-                    quantity,
-                    value: deg(value),
-                    limit: limit.map(deg),
-                }
-                .to_string()
-                .replacen("(rad)", "(deg)", 1)
-            }
-            _ => cause.to_string(),
+            Some(e) => in_degrees(e),
+            None => cause.to_string(),
         })
         .collect::<Vec<_>>()
         .join(": ")
+}
+
+/// `e` as the library says it, its radian ranges said in degrees (inside a simulation's
+/// time stamp too).
+fn in_degrees(e: &ahv::Error) -> String {
+    match *e {
+        ahv::Error::OutOfRange {
+            quantity,
+            value,
+            limit,
+        } if quantity.contains("(rad)") => {
+            let say = |value: f64, limit: ahv::Limit| {
+                ahv::Error::OutOfRange {
+                    quantity,
+                    value,
+                    limit,
+                }
+                .to_string()
+                .replacen("(rad)", "(deg)", 1)
+            };
+            // To a nanodegree, so that 90° reads back as 90, not 90.00000000000001; in
+            // full where the rounding would put the value inside its shown range.
+            let round = |r: f64| {
+                if r.abs() < 1e6 {
+                    (r * 1e9).round() / 1e9
+                } else {
+                    r
+                }
+            };
+            let (v, l) = (value.to_degrees(), limit.map(f64::to_degrees));
+            let (vr, lr) = (round(v), l.map(round));
+            if lr.admits(vr) {
+                say(v, l)
+            } else {
+                say(vr, lr)
+            }
+        }
+        ahv::Error::AtTime { time, ref error } => {
+            format!("at t = {time:.4} s: {}", in_degrees(error))
+        }
+        _ => e.to_string(),
+    }
 }

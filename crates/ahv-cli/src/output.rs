@@ -133,6 +133,13 @@ pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
 /// Output folders this run made ([`output_dir`]).
 static MADE: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
 
+/// Forgets the folders made so far: a new run begins.
+pub fn begin_run() {
+    if let Ok(mut made) = MADE.lock() {
+        made.clear();
+    }
+}
+
 /// Removes the output folders this run made that are still empty: called when a run fails,
 /// so that it leaves no empty DIR behind.
 pub fn remove_empty_outputs() {

@@ -1192,6 +1192,11 @@ fn angles_are_refused_in_the_degrees_typed() {
             vec!["engine", "--mach", "8", "--alpha", "60", "--fer", "0.5"],
             "angle of attack (deg) = 60 is",
         ),
+        // Where the nanodegree would put the value on its bound, the bound in full.
+        (
+            vec!["aero", "--mach", "8", "--alpha", "85.94366927"],
+            "85.94366926962348]",
+        ),
     ] {
         let err = refused(ahv().args(&args));
         assert!(

@@ -14,8 +14,10 @@ pub struct MeshCheck {
     /// Edges used by more than two triangles, or twice in the same direction (inconsistent
     /// orientation).
     pub bad_edges: usize,
-    /// Triangles with repeated vertices or area below 1e-14 of the bounding box diagonal
-    /// squared.
+    /// Triangles with repeated vertices, or whose vertices are collinear to rounding: area
+    /// at most 1e-10 of the longest edge squared, where the normal is no longer defined by
+    /// the coordinates. A long sliver (a wing tip 1 mm long and 0.1 µm thick) is not
+    /// degenerate: its normal and area are exact to many digits.
     pub degenerate: usize,
     /// Enclosed volume (m³); positive when the normals point outward.
     pub volume: f64,
@@ -53,15 +55,20 @@ impl Mesh {
             }
         }
         let props = self.properties();
-        let diag2: f64 = (0..3)
-            .map(|k| (props.bbox_max[k] - props.bbox_min[k]).powi(2))
-            .sum();
         let degenerate = self
             .triangles
             .iter()
             .zip(&self.panels.area)
-            .filter(|(t, a)| {
-                t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || a.is_nan() || **a <= 1e-14 * diag2
+            .filter(|&(t, &a)| {
+                let v = t.map(|i| self.vertices[i as usize]);
+                let longest2 = (0..3)
+                    .map(|k| {
+                        (0..3)
+                            .map(|j| (v[k][j] - v[(k + 1) % 3][j]).powi(2))
+                            .sum::<f64>()
+                    })
+                    .fold(0.0, f64::max);
+                t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || a.is_nan() || a <= 1e-10 * longest2
             })
             .count();
         MeshCheck {

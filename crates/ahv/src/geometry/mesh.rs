@@ -259,14 +259,16 @@ impl Mesh {
 
 /// Merges vertices with bit-identical coordinates (−0 and +0 are the same), so that
 /// surfaces built piece by piece share their edges. Only looked up, never iterated: the
-/// fast non-cryptographic hash cannot change the mesh.
+/// hash cannot change the mesh. The loft's own points weld with the fast, unkeyed FxHash;
+/// a file's points must use a keyed hash (`RandomState`), since coordinates chosen to
+/// collide under FxHash would make welding quadratic.
 #[derive(Debug, Default)]
-pub(crate) struct Welder {
-    index: rustc_hash::FxHashMap<[u64; 3], u32>,
+pub(crate) struct Welder<S = rustc_hash::FxBuildHasher> {
+    index: std::collections::HashMap<[u64; 3], u32, S>,
     pub(crate) vertices: Vec<[f64; 3]>,
 }
 
-impl Welder {
+impl<S: std::hash::BuildHasher> Welder<S> {
     pub(crate) fn id(&mut self, p: [f64; 3]) -> u32 {
         let key = p.map(|c| (c + 0.0).to_bits());
         let next = self.vertices.len() as u32;

@@ -19,27 +19,8 @@ use crate::error::Result;
 use crate::parameters::{Seed, Values};
 use crate::scalar::Scalar;
 
-/// The nearest two distinct break points may be, as a fraction of the body length L: ten
-/// times the widest gap at which a mesh was seen to open (3·10⁻⁷ L, a wing trailing edge
-/// behind the nozzle exit).
-pub const MIN_BREAK_POINT_GAP: f64 = 1e-5;
-
-/// The break points of [`Profile::break_point_candidates`], in its order: what each is, and
-/// the vehicle parameter that places it.
-pub(crate) const BREAK_POINTS: [(&str, &str); 12] = [
-    ("the nose", "body.L"),
-    ("the cowl lip", "body.X_1E"),
-    ("the ramp end", "body.X_1F"),
-    ("the nozzle exit", "body.X_2E"),
-    ("the afterbody start", "body.X_N"),
-    ("the wing root leading edge", "wing.L_WR"),
-    ("the wing root ridge", "wing.L_WR"),
-    ("the wing tip leading edge", "wing.T_S"),
-    ("the wing tip ridge", "wing.L_WT"),
-    ("the wing tip trailing edge", "wing.x_te"),
-    ("the wing root trailing edge", "wing.x_te"),
-    ("the base", "body.L"),
-];
+/// Break points nearer than this fraction of L are one station.
+pub(crate) const BREAK_POINT_MERGE: f64 = 1e-9;
 
 /// Relative trailing-edge offset (of the root chord) below which the edge is straight.
 pub(crate) const STRAIGHT_TE: f64 = 1e-4;
@@ -160,6 +141,22 @@ impl<T: Scalar> Profile<T> {
             wing_te_slope: zero,
             wing_thickness: v("wing.C_W", w.c_w),
         };
+        // Where the wing starts or ends decides which stations carry it (doubled loops
+        // there): a root leading or trailing edge that merges with another break point
+        // (within 1e-9 L, `break_points`) must stand exactly on it, or the merged station
+        // carries a wing a hair short of its end — a paper-thin fin out to the next
+        // station. Only the value moves; the derivative stays the edge's own, so a
+        // coincidence that parts under a change of the parameters is still seen as one.
+        let snap_tol = BREAK_POINT_MERGE * l.re();
+        let stations = [zero, p.x_lip, p.x_ramp_end, p.x_exit, p.x_afterbody, l];
+        for edge in [&mut p.wing_root_le, &mut p.wing_te] {
+            if let Some(s) = stations
+                .iter()
+                .find(|s| (s.re() - edge.re()).abs() <= snap_tol)
+            {
+                *edge += s.re() - edge.re();
+            }
+        }
         // Table 1 rounds its numbers: a trailing edge within 1e-4 of the root chord of
         // straight is straight (the default's is 1e-5 m off). Straight stays straight under
         // a small change of the parameters: its derivative is zero too.
@@ -209,44 +206,7 @@ impl<T: Scalar> Profile<T> {
                 "such that the wing root section lies inside the body side wall",
             )?;
         }
-        p.check_break_point_spacing(d)?;
         Ok(p)
-    }
-
-    /// Break points either coincide (they are merged into one station) or lie at least
-    /// [`MIN_BREAK_POINT_GAP`] × L apart. Nearer, the stations between them are slivers
-    /// whose triangles degenerate, or a merged station stands a hair from where an outline
-    /// really ends (a trailing edge 10⁻¹¹ L behind the nozzle exit): either leaves the mesh
-    /// open although every parameter is in range.
-    fn check_break_point_spacing(&self, d: &Description) -> Result<()> {
-        let c = self.break_point_candidates();
-        let l = self.length.re();
-        for i in 0..c.len() {
-            for k in i + 1..c.len() {
-                let gap = (c[i].re() - c[k].re()).abs();
-                let inside = |x: f64| (0.0..=l).contains(&x);
-                if gap == 0.0 || gap >= MIN_BREAK_POINT_GAP * l || !inside(c[i].re()) {
-                    continue;
-                }
-                // Blame the later one unless it is the base, which the file gives as L.
-                let j = if BREAK_POINTS[k].1 == "body.L" { i } else { k };
-                let key = BREAK_POINTS[j].1;
-                require(
-                    key,
-                    crate::parameters::Parameter::by_key(key).map_or(f64::NAN, |p| p.get(d)),
-                    false,
-                    &format!(
-                        "such that {} and {} coincide or lie at least {:.3e} m apart \
-                         (they are {gap:.3e} m apart: the stations between them would leave \
-                         the mesh open)",
-                        BREAK_POINTS[i].0,
-                        BREAK_POINTS[k].0,
-                        MIN_BREAK_POINT_GAP * l,
-                    ),
-                )?;
-            }
-        }
-        Ok(())
     }
 
     /// Upper-surface height at station x.
@@ -290,7 +250,7 @@ impl<T: Scalar> Profile<T> {
         let l = self.length.re();
         xs.retain(|x| (0.0..=l).contains(&x.re()));
         xs.sort_by(|a, b| a.re().total_cmp(&b.re()));
-        xs.dedup_by(|a, b| (a.re() - b.re()).abs() <= 1e-9 * l);
+        xs.dedup_by(|a, b| (a.re() - b.re()).abs() <= BREAK_POINT_MERGE * l);
         xs
     }
 

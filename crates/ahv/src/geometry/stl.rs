@@ -61,7 +61,8 @@ pub fn read_stl_checked(bytes: &[u8]) -> Result<(Mesh, Vec<String>)> {
             bytes.len()
         )));
     };
-    let mut welder = Welder::default();
+    // Keyed: the coordinates are the file's, which could be chosen to collide.
+    let mut welder = Welder::<std::hash::RandomState>::default();
     let mut ids = Vec::with_capacity(triangles.len());
     for (k, tri) in triangles.iter().enumerate() {
         if tri.iter().flatten().any(|c| !c.is_finite()) {

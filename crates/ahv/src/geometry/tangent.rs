@@ -16,7 +16,6 @@
 use num_dual::DualSVec64;
 
 use super::loft::Shell;
-use super::profile::BREAK_POINTS;
 use super::{FlowPath, Geometry, Profile, body, elevator, elevators};
 use crate::description::Description;
 use crate::error::{Error, Result};
@@ -98,6 +97,22 @@ impl Geometry {
     }
 }
 
+/// The profile's break points, as [`Profile::break_point_candidates`] lists them.
+const BREAK_POINTS: [&str; 12] = [
+    "the nose",
+    "the cowl lip",
+    "the ramp end",
+    "the nozzle exit",
+    "the afterbody start",
+    "the wing root leading edge",
+    "the wing root ridge",
+    "the wing tip leading edge",
+    "the wing tip ridge",
+    "the wing tip trailing edge",
+    "the wing root trailing edge",
+    "the base",
+];
+
 /// Up to [`CHUNK`] parameters' tangents in one dual pass.
 fn chunk_tangents(
     plain: &Geometry,
@@ -124,7 +139,7 @@ fn chunk_tangents(
     let mut parted: [Option<String>; CHUNK] = Default::default();
     for i in 0..c0.len() {
         for k in i + 1..c0.len() {
-            if (c0[i] - c0[k]).abs() > 1e-9 * p0.length {
+            if (c0[i] - c0[k]).abs() > super::profile::BREAK_POINT_MERGE * p0.length {
                 continue;
             }
             let (a, b) = (eps(&c[i]), eps(&c[k]));
@@ -133,7 +148,7 @@ fn chunk_tangents(
                     *slot = Some(format!(
                         "{} and {} coincide at this design and part when {} changes \
                          (only a one-sided derivative exists)",
-                        BREAK_POINTS[i].0, BREAK_POINTS[k].0, keys[j]
+                        BREAK_POINTS[i], BREAK_POINTS[k], keys[j]
                     ));
                 }
             }

@@ -250,38 +250,45 @@ fn panel_estimate_bounds_the_mesh() {
     );
 }
 
-/// Break points a hair apart are refused, naming the parameter; coinciding ones merge and
-/// well-separated ones mesh closed. Found by the `geometry_closed` fuzz target: a wing
-/// trailing edge 10⁻¹¹ to 10⁻⁷ L behind the nozzle exit left 4 degenerate faces in a mesh
-/// whose file `vehicle check` called valid.
+/// A wing edge a hair from another break point: merged (within 1e-9 L) it is moved onto
+/// it, so that the merged station does not carry a wing a hair short of its end (a
+/// paper-thin fin out to the next station, whose faces the check calls degenerate); apart
+/// (up to 1e-5 L) it leaves a sliver of stations, exact and closed. Found by the
+/// `geometry_closed` fuzz target: a trailing edge 10⁻¹¹ L behind the nozzle exit left four
+/// degenerate faces in a mesh whose file `vehicle check` called valid; a 0.9 m tip chord
+/// whose ridge stood 0.7 mm from another station, two slivers the old check (area against
+/// the bounding box) called degenerate.
 #[test]
-fn break_points_a_hair_apart_are_refused() {
+fn wing_edges_a_hair_from_a_break_point_mesh_closed() {
     let mut d = Description::default_vehicle();
     for stations in [20, 60] {
         d.mesh.stations = stations;
-        for offset in [1e-13, 1e-11, 1e-8, 1e-7, 5e-6, -1e-9] {
+        d.wing.x_te = d.body.x_2e;
+        let exact = Geometry::new(&d)
+            .expect("valid")
+            .mesh
+            .properties()
+            .total_area;
+        for offset in [1e-13, 1e-11, 1e-10, 1e-8, 1e-7, 5e-6, -1e-9, -1e-12] {
             d.wing.x_te = d.body.x_2e + offset;
-            let err = Geometry::new(&d).expect_err("a sliver").to_string();
-            assert!(
-                err.contains("wing.x_te") && err.contains("the nozzle exit"),
-                "{offset}: {err}"
-            );
-        }
-        for x_te in [d.body.x_2e, d.body.x_2e + 1e-3, 1.0] {
-            d.wing.x_te = x_te;
             let g = Geometry::new(&d).expect("valid");
+            let c = g.mesh.check();
             assert!(
-                g.mesh.check().is_valid(),
-                "x_te {x_te}: {:?}",
-                g.mesh.check()
+                c.is_valid(),
+                "{stations} stations, x_te X_2E + {offset}: {c:?}"
             );
             crate::study::geometry::check(&d).expect("valid");
+            // No phantom fin: the wetted area moves by the offset's order only.
+            let area = g.mesh.properties().total_area;
+            assert!(
+                (area - exact).abs() < 1e-3 * exact.max(1.0) * (offset.abs() * 1e4).max(1e-3),
+                "{offset}: {area} against {exact}"
+            );
         }
     }
-    for (what, key) in super::profile::BREAK_POINTS {
-        assert!(
-            crate::parameters::Parameter::by_key(key).is_some(),
-            "{what}: {key}"
-        );
-    }
+    // The wing root leading edge on the cowl lip, typed in decimals: 1.8e-15 m apart.
+    d.wing.x_te = 1.0;
+    d.wing.l_wr = 21.1074;
+    let g = Geometry::new(&d).expect("valid");
+    assert!(g.mesh.check().is_valid(), "{:?}", g.mesh.check());
 }
