@@ -30,11 +30,54 @@ const COMMANDS: &[&[&str]] = &[
 
 /// Values a hostile user types: limits, non-numbers, inverted ranges, special files.
 const TOKENS: &[&str] = &[
-    "0", "-0", "1", "-1", "2", "3", "8", "25000", "0.5", "90", "-90", "1e300", "-1e300",
-    "1e-320", "nan", "inf", "-inf", "abc", "", " ", "1:2:0.5", "2:1:0.5", "1:1:0", "0:1e9:1",
-    "8,10,12", "4:14:1", "x.csv", "out", "out/", "-", "/dev/null", "/dev/zero", "/dev/full",
-    ".", "/", "vehicle.toml", "on", "off", "json", "csv", "svg", "stl", "obj", "vtk", "all",
-    "\u{feff}8", "8\u{0}", "\u{ff}",
+    "0",
+    "-0",
+    "1",
+    "-1",
+    "2",
+    "3",
+    "8",
+    "25000",
+    "0.5",
+    "90",
+    "-90",
+    "1e300",
+    "-1e300",
+    "1e-320",
+    "nan",
+    "inf",
+    "-inf",
+    "abc",
+    "",
+    " ",
+    "1:2:0.5",
+    "2:1:0.5",
+    "1:1:0",
+    "0:1e9:1",
+    "8,10,12",
+    "4:14:1",
+    "x.csv",
+    "out",
+    "out/",
+    "-",
+    "/dev/null",
+    "/dev/zero",
+    "/dev/full",
+    ".",
+    "/",
+    "vehicle.toml",
+    "on",
+    "off",
+    "json",
+    "csv",
+    "svg",
+    "stl",
+    "obj",
+    "vtk",
+    "all",
+    "\u{feff}8",
+    "8\u{0}",
+    "\u{ff}",
 ];
 
 fuzz_target!(|data: &[u8]| {
@@ -86,7 +129,8 @@ fuzz_target!(|data: &[u8]| {
     }
     // The `vehicle.toml` token names a valid file, whatever an earlier run wrote over it.
     static VEHICLE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    let vehicle = VEHICLE.get_or_init(|| ahv::description::Description::default_vehicle().to_toml());
+    let vehicle =
+        VEHICLE.get_or_init(|| ahv::description::Description::default_vehicle().to_toml());
     if std::fs::write("vehicle.toml", vehicle).is_err() {
         return;
     }

@@ -10,6 +10,7 @@
 
 use ahv::description::Description;
 use ahv::geometry::Geometry;
+use ahv::parameters::PARAMETERS;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -19,33 +20,13 @@ fuzz_target!(|data: &[u8]| {
         10f64.powf(2.0 * (f64::from(u) / 65_535.0) - 1.0)
     };
     let mut d = Description::default_vehicle();
-    let (b, w, e) = (&mut d.body, &mut d.wing, &mut d.elevator);
-    for t in [
-        &mut b.l,
-        &mut b.w,
-        &mut b.w_e,
-        &mut b.h,
-        &mut b.y_e,
-        &mut b.d_1f,
-        &mut b.x_1e,
-        &mut b.x_1f,
-        &mut b.x_2e,
-        &mut b.x_n,
-        &mut b.d_on,
-        &mut w.l_wr,
-        &mut w.l_wt,
-        &mut w.l_ws,
-        &mut w.t_s,
-        &mut w.c_w,
-        &mut w.z_fraction,
-        &mut w.x_te,
-        &mut e.chord,
-        &mut e.span,
-        &mut e.thickness,
-        &mut d.reference.area,
-        &mut d.reference.chord,
-    ] {
-        *t *= factor();
+    // The 21 geometry parameters and the 2 reference ones, in the vehicle file's order.
+    for p in PARAMETERS
+        .iter()
+        .filter(|p| matches!(p.field, "geometry" | "reference"))
+    {
+        let moved = p.get(&d) * factor();
+        p.set(&mut d, moved);
     }
     let flags = data.get(46).copied().unwrap_or(0);
     // Float-noise corners: the thinnest wing or elevator allowed, a trailing edge a hair
@@ -88,12 +69,18 @@ fuzz_target!(|data: &[u8]| {
         Ok(g) => g,
         Err(e) => {
             let e = e.to_string();
-            assert!(!e.contains("defect"), "a valid vehicle reached a guard: {e}");
+            assert!(
+                !e.contains("defect"),
+                "a valid vehicle reached a guard: {e}"
+            );
             return;
         }
     };
     let check = g.mesh.check();
-    assert!(check.is_valid(), "a valid vehicle meshes open or inward: {check:?}");
+    assert!(
+        check.is_valid(),
+        "a valid vehicle meshes open or inward: {check:?}"
+    );
     let p = g.mesh.properties();
     assert!(p.volume.is_finite() && p.volume > 0.0 && p.planform_area.is_finite());
     assert!(g.mesh.panels.area.iter().all(|a| a.is_finite() && *a > 0.0));
