@@ -80,7 +80,8 @@ pub fn command() -> clap::Command {
 }
 
 /// Runs the command line `args` (the program's name first, as `std::env::args_os`) and
-/// returns the exit code: 0 success, 2 any error, said in one line on stderr.
+/// returns the exit code: 0 success, 2 any error, said in one line on stderr; 141 when
+/// standard output's reader went away (`ahv … | head`), quietly.
 pub fn run<I, T>(args: I) -> u8
 where
     I: IntoIterator<Item = T>,
@@ -133,6 +134,7 @@ where
     };
     match result {
         Ok(()) => 0,
+        Err(e) if e.downcast_ref::<output::ClosedPipe>().is_some() => 141,
         Err(e) => {
             output::remove_empty_outputs();
             // Every error exits 2, the user's input or the machine's (a folder that is not

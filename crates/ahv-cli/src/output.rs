@@ -115,7 +115,9 @@ pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
                 match out.write_all(bytes).and_then(|()| out.flush()) {
                     // A closed pipe (`| head`) is the reader's choice: quiet, as for any
                     // filter.
-                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
+                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                        return Err(anyhow::Error::new(ClosedPipe));
+                    }
                     r => r.context("cannot write to standard output")?,
                 }
             }
@@ -132,6 +134,19 @@ pub fn write_set(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
 
 /// Output folders this run made ([`output_dir`]).
 static MADE: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Standard output's reader went away (`ahv … | head`): the run ends quietly, exit 141,
+/// as for any Unix filter.
+#[derive(Debug)]
+pub struct ClosedPipe;
+
+impl std::fmt::Display for ClosedPipe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("standard output was closed")
+    }
+}
+
+impl std::error::Error for ClosedPipe {}
 
 /// Forgets the folders made so far: a new run begins.
 pub fn begin_run() {

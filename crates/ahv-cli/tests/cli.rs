@@ -1179,6 +1179,24 @@ fn control_design_gives_a_stable_loop_and_a_riccati_solution_that_checks() {
     assert!(String::from_utf8(out.stderr).unwrap().contains("bogus"));
 }
 
+/// A reader that goes away (`ahv … | head`) ends the run quietly with 141, as for any Unix
+/// filter: nothing on stderr.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ahv"))
+        .args(["geometry", "export", "--format", "vtk", "--out", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The mesh is far larger than a pipe's buffer: the write meets the closed end.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(141), "{out:?}");
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 /// An angle out of a method's range is said in the degrees it was typed in, whichever
 /// command and whichever check refuses it.
 #[test]
