@@ -1194,7 +1194,11 @@ fn a_closed_pipe_ends_quietly() {
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(141), "{out:?}");
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// An angle out of a method's range is said in the degrees it was typed in, whichever
@@ -1738,7 +1742,7 @@ fn mesh_sensitivities_from_vertex_derivatives() {
     let mut args = base.to_vec();
     let at = args.iter().position(|a| *a == "--alpha").unwrap();
     args[at + 1] = "90";
-    assert!(refused(ahv().args(&args)).contains("90°"));
+    assert!(refused(ahv().args(&args)).contains("angle of attack (deg) = 90 is"));
     let mut args = base.to_vec();
     args.extend(["--elevator", "2"]);
     assert!(refused(ahv().args(&args)).contains("--elevator"));

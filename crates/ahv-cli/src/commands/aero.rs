@@ -255,14 +255,16 @@ fn vertex_sensitivities(
     // The freestream altitude does not enter an inviscid coefficient, but a typed one must be
     // valid; α is checked in the degrees it was typed in.
     ahv::atmosphere::us76(args.altitude)?;
-    // The library's limit, ±1.5 rad.
-    let limit = 1.5f64.to_degrees();
-    if alphas[0].abs() > limit {
-        return Err(anyhow::anyhow!(
-            "angle of attack = {}° is outside the valid range: must be in [−{limit:.2}°, \
-             {limit:.2}°]",
-            alphas[0]
-        ));
+    // The library's limit, ±1.5 rad, before the file is read (said in degrees, as all).
+    let alpha = alphas[0].to_radians();
+    let limit = ahv::Limit::Within(-1.5, 1.5);
+    if !limit.admits(alpha) {
+        return Err(ahv::Error::OutOfRange {
+            quantity: "angle of attack (rad)",
+            value: alpha,
+            limit,
+        }
+        .into());
     }
     let bytes = crate::input::read(path, "vertex sensitivities", ahv::io::limits::MESH_FILE)?;
     let text = String::from_utf8(bytes).map_err(|_| {
