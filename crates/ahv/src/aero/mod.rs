@@ -39,6 +39,12 @@ use crate::scalar::Scalar;
 pub(crate) use kernel::{N as TANGENTS, Seeds};
 pub use pressure::DahlemBuckK;
 
+/// The freestream and the wall model a pass with skin friction needs.
+pub(crate) type SkinFriction<'a> = (
+    &'a crate::thermal::Freestream<f64>,
+    &'a crate::thermal::ThermalModel,
+);
+
 /// Freestream condition of one aerodynamic evaluation (SI, radians).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowCondition<T> {
@@ -693,10 +699,7 @@ impl AeroModel {
     pub(crate) fn evaluate_tangent(
         &self,
         c: &FlowCondition<f64>,
-        viscous: Option<(
-            &crate::thermal::Freestream<f64>,
-            &crate::thermal::ThermalModel,
-        )>,
+        viscous: Option<SkinFriction<'_>>,
         panel_velocity: Option<&[f64]>,
         mode_values: &[Vec<f64>],
         seeds: &kernel::Seeds,
@@ -767,10 +770,7 @@ impl AeroModel {
     pub(crate) fn geometric_gradient(
         &self,
         c: &FlowCondition<f64>,
-        viscous: Option<(
-            &crate::thermal::Freestream<f64>,
-            &crate::thermal::ThermalModel,
-        )>,
+        viscous: Option<SkinFriction<'_>>,
     ) -> Result<Option<kernel::Gradient>> {
         check_condition(c)?;
         let terms = match viscous {
