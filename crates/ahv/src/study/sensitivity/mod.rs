@@ -174,6 +174,7 @@ impl GeometricSensitivityRequest {
     /// An invalid description, an unknown or repeated key; a condition outside the methods'
     /// validity; a wall temperature outside [1, 10⁴] K.
     pub fn run(&self, d: &Description) -> Result<GeometricSensitivity> {
+        // Before the vehicle's derivatives are built (tens of ms), not after.
         self.check()?;
         self.run_with(&VehicleTangents::new(d, &self.keys)?)
     }
@@ -184,7 +185,6 @@ impl GeometricSensitivityRequest {
             self.wall_temperature,
             Limit::Within(1.0, 1e4),
         )
-        .map(|_| ())
     }
 
     /// [`GeometricSensitivityRequest::run`] on a vehicle's derivatives built beforehand: the
@@ -552,7 +552,7 @@ pub(crate) fn coefficient_tangents(
                 ca: fa,
                 cn: fn_,
             };
-            if [t.cl, t.cd, t.cm].iter().all(|x| x.is_finite()) {
+            if [t.cl, t.cd, t.cm, t.ca, t.cn].iter().all(|x| x.is_finite()) {
                 Ok(t)
             } else {
                 Err(Error::NonFinite {
